@@ -1,0 +1,98 @@
+# pfsph: pairwise-force SPH styles for LAMMPS, built as a LAMMPS plugin.
+#
+# Two ways to find LAMMPS:
+#   * the PyPI wheel (default when Python can find the `lammps` package):
+#     headers in <wheel>/include/lammps, MPI from the PyPI `mpich` package.
+#     Give -DLAMMPS_WHEEL_DIR=<site-packages>/lammps to pick one explicitly.
+#   * an installed LAMMPS (cmake --install prefix of a from-source build):
+#     -DPFSPH_USE_WHEEL=OFF -DCMAKE_PREFIX_PATH=<prefix>  (uses find_package(LAMMPS)).
+cmake_minimum_required(VERSION 3.16)
+project(pfsph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PFSPH_USE_WHEEL "Build against the LAMMPS PyPI wheel (else find_package(LAMMPS))" ON)
+set(LAMMPS_WHEEL_DIR "" CACHE PATH "Folder of the lammps Python package of the wheel")
+set(PFSPH_INSTALL_DIR "lib" CACHE STRING "Install folder of pfsphplugin.so")
+
+set(PFSPH_SOURCES
+  lammps-package/pair_pfsph.cpp
+  lammps-package/fix_pfsph_density.cpp
+  lammps-package/fix_pfsph_dt.cpp
+  lammps-package/pfsph_plugin.cpp)
+
+# "2025.7.22.4" -> "22 Jul 2025", the form of LAMMPS's own version string
+function(pfsph_lammps_version_string numeric outvar)
+  string(REGEX MATCH "^([0-9]+)\\.([0-9]+)\\.([0-9]+)" _ok "${numeric}")
+  if(NOT _ok)
+    message(FATAL_ERROR "pfsph: cannot read LAMMPS version from '${numeric}'")
+  endif()
+  set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
+  math(EXPR _m "${CMAKE_MATCH_2} - 1")
+  list(GET _months ${_m} _month)
+  math(EXPR _day "${CMAKE_MATCH_3}")
+  set(${outvar} "${_day} ${_month} ${CMAKE_MATCH_1}" PARENT_SCOPE)
+endfunction()
+
+add_library(pfsphplugin MODULE ${PFSPH_SOURCES})
+set_target_properties(pfsphplugin PROPERTIES PREFIX "" SUFFIX ".so"
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(pfsphplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammps-package)
+target_compile_definitions(pfsphplugin PRIVATE PFSPH_VERSION="${PROJECT_VERSION}")
+
+if(PFSPH_USE_WHEEL)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  if(NOT LAMMPS_WHEEL_DIR)
+    execute_process(
+      COMMAND ${Python3_EXECUTABLE} -c
+        "import importlib.util, os; s = importlib.util.find_spec('lammps'); print(os.path.dirname(s.origin))"
+      OUTPUT_VARIABLE LAMMPS_WHEEL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+    if(NOT _rc EQUAL 0 OR NOT LAMMPS_WHEEL_DIR)
+      message(FATAL_ERROR "pfsph: no `lammps` Python package found by ${Python3_EXECUTABLE}; "
+        "pip install lammps==2025.7.22.4.0 mpich, or use -DPFSPH_USE_WHEEL=OFF with an installed LAMMPS")
+    endif()
+  endif()
+  # the wheel's LAMMPS_Targets.cmake resolves its prefix one folder too high,
+  # so the wheel is used directly instead of through find_package
+  set(_lmp_inc "${LAMMPS_WHEEL_DIR}/include/lammps")
+  if(NOT EXISTS "${_lmp_inc}/lammps.h")
+    message(FATAL_ERROR "pfsph: ${_lmp_inc}/lammps.h not found: is ${LAMMPS_WHEEL_DIR} the lammps wheel?")
+  endif()
+  file(STRINGS "${LAMMPS_WHEEL_DIR}/cmake/LAMMPS/LAMMPSConfigVersion.cmake" _vline
+    REGEX "set\\(PACKAGE_VERSION \"")
+  string(REGEX MATCH "[0-9][0-9.]*" _lmp_numeric "${_vline}")
+  # MPI headers of the mpich wheel (the wheel is built against MPICH; Debian's
+  # Open MPI headers would give an "Invalid communicator" abort at run time)
+  execute_process(
+    COMMAND ${Python3_EXECUTABLE} -c
+      "import importlib.metadata as m; print([str(p.locate().resolve().parent) for p in m.files('mpich') if p.name == 'mpi.h'][0])"
+    OUTPUT_VARIABLE _mpi_inc OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+  if(NOT _rc EQUAL 0 OR NOT EXISTS "${_mpi_inc}/mpi.h")
+    message(FATAL_ERROR "pfsph: mpi.h of the PyPI mpich package not found (pip install mpich)")
+  endif()
+  target_include_directories(pfsphplugin PRIVATE "${_lmp_inc}" "${_mpi_inc}")
+  target_compile_definitions(pfsphplugin PRIVATE LAMMPS_SMALLBIG)
+  # symbols of liblammps and libmpi come from the lmp process that loads the plugin
+  message(STATUS "pfsph: LAMMPS wheel ${LAMMPS_WHEEL_DIR} (version ${_lmp_numeric}), MPI headers ${_mpi_inc}")
+else()
+  find_package(LAMMPS REQUIRED)
+  set(_lmp_numeric "${LAMMPS_VERSION}")
+  target_link_libraries(pfsphplugin PRIVATE LAMMPS::lammps)
+  get_target_property(_lmp_incs LAMMPS::lammps INTERFACE_INCLUDE_DIRECTORIES)
+  foreach(_d IN LISTS _lmp_incs)
+    if(EXISTS "${_d}/lammps/lammps.h")
+      target_include_directories(pfsphplugin PRIVATE "${_d}/lammps")
+    endif()
+  endforeach()
+  message(STATUS "pfsph: installed LAMMPS ${LAMMPS_LIBRARY} (version ${_lmp_numeric})")
+endif()
+
+pfsph_lammps_version_string("${_lmp_numeric}" PFSPH_LAMMPS_VERSION)
+target_compile_definitions(pfsphplugin PRIVATE PFSPH_LAMMPS_VERSION="${PFSPH_LAMMPS_VERSION}")
+message(STATUS "pfsph: plugin built for LAMMPS version '${PFSPH_LAMMPS_VERSION}'")
+
+install(TARGETS pfsphplugin LIBRARY DESTINATION ${PFSPH_INSTALL_DIR})

@@ -1,0 +1,34 @@
+# pfsph: `make demo` runs the demo, `make test` the test suite; both set up
+# everything (virtual environment, LAMMPS wheel, plugin build) on first use.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.pfsph-installed
+SOURCES := CMakeLists.txt pyproject.toml $(wildcard lammps-package/*.cpp lammps-package/*.h python/pfsph/*.py python/pfsph/*/*.py)
+
+.PHONY: all install demo test bench clean
+
+all: install
+
+$(VENV)/bin/python:
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+
+$(STAMP): $(VENV)/bin/python $(SOURCES)
+	$(PY) -m pip install --quiet "scikit-build-core>=0.10" "lammps==2025.7.22.4.0" mpich pytest
+	$(PY) -m pip install --quiet --no-build-isolation ".[test]"
+	touch $(STAMP)
+
+install: $(STAMP)
+
+demo: install
+	$(PY) -m pfsph.demo
+
+test: install
+	$(PY) -m pytest -q tests
+
+bench: install
+	$(PY) -m pfsph.bench
+
+clean:
+	rm -rf build $(VENV) .pytest_cache

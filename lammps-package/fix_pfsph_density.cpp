@@ -1,0 +1,379 @@
+/* ----------------------------------------------------------------------
+   pfsph - pairwise-force SPH for LAMMPS
+
+   fix pfsph/density: summation density (Kordilla et al. 2013, eq. 16) and
+   pressure from the van der Waals (eq. 17) or a linear equation of state.
+------------------------------------------------------------------------- */
+
+#include "fix_pfsph_density.h"
+
+#include "pair_pfsph.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+/* ----------------------------------------------------------------------
+   equation of state
+------------------------------------------------------------------------- */
+
+double PfsphEquationOfState::pressure(double rho) const
+{
+  if (kind == LINEAR) return c * c * (rho - rho0) + p0;
+  const double rhohat = rho / scale;
+  return kT * rhohat / (1.0 - b * rhohat) - a * rhohat * rhohat;
+}
+
+double PfsphEquationOfState::sound_speed_sq(double rho) const
+{
+  if (kind == LINEAR) return c * c;
+  const double rhohat = rho / scale;
+  const double denom = 1.0 - b * rhohat;
+  return (kT / (denom * denom) - 2.0 * a * rhohat) / scale;
+}
+
+double PfsphEquationOfState::internal_energy(double rho) const
+{
+  if (kind == LINEAR) return c * c * std::log(rho) + (c * c * rho0 - p0) / rho;
+  const double rhohat = rho / scale;
+  return (kT * std::log(rhohat / (1.0 - b * rhohat)) - a * rhohat) / scale;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), fields(nullptr), nmax(0), h(0.0), constant_group(-1),
+    constant_groupbit(0), constant_rho(0.0), list(nullptr)
+{
+  if (narg < 5) utils::missing_cmd_args(FLERR, "fix pfsph/density", error);
+  if (strcmp(arg[3], "eos") != 0)
+    error->all(FLERR, "Fix pfsph/density expects 'eos vdw ...' or 'eos linear ...', not '{}'",
+               arg[3]);
+
+  int iarg = 4;
+  if (strcmp(arg[iarg], "vdw") == 0) {
+    if (iarg + 4 > narg) error->all(FLERR, "Fix pfsph/density eos vdw needs kT a b");
+    eos.kind = PfsphEquationOfState::VDW;
+    eos.kT = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    eos.a = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+    eos.b = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+    if (eos.kT <= 0.0) error->all(FLERR, "Fix pfsph/density eos vdw kT must be > 0, not {}", eos.kT);
+    if (eos.a < 0.0) error->all(FLERR, "Fix pfsph/density eos vdw a must be >= 0, not {}", eos.a);
+    if (eos.b < 0.0) error->all(FLERR, "Fix pfsph/density eos vdw b must be >= 0, not {}", eos.b);
+    iarg += 4;
+    if (iarg < narg && strcmp(arg[iarg], "scale") == 0) {
+      if (iarg + 2 > narg) error->all(FLERR, "Fix pfsph/density keyword scale needs a value");
+      eos.scale = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (eos.scale <= 0.0)
+        error->all(FLERR, "Fix pfsph/density eos vdw scale must be > 0, not {}", eos.scale);
+      iarg += 2;
+    }
+  } else if (strcmp(arg[iarg], "linear") == 0) {
+    if (iarg + 3 > narg) error->all(FLERR, "Fix pfsph/density eos linear needs c rho0");
+    eos.kind = PfsphEquationOfState::LINEAR;
+    eos.c = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    eos.rho0 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+    if (eos.c <= 0.0) error->all(FLERR, "Fix pfsph/density eos linear c must be > 0, not {}", eos.c);
+    if (eos.rho0 <= 0.0)
+      error->all(FLERR, "Fix pfsph/density eos linear rho0 must be > 0, not {}", eos.rho0);
+    iarg += 3;
+    // optional background pressure p0: a number, not a keyword
+    if (iarg < narg && strcmp(arg[iarg], "constant") != 0) {
+      eos.p0 = utils::numeric(FLERR, arg[iarg], false, lmp);
+      iarg += 1;
+    }
+  } else {
+    error->all(FLERR, "Unknown fix pfsph/density equation of state '{}' (use vdw or linear)",
+               arg[iarg]);
+  }
+
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "constant") == 0) {
+      if (iarg + 3 > narg) error->all(FLERR, "Fix pfsph/density keyword constant needs GROUP RHO");
+      constant_group = group->find(arg[iarg + 1]);
+      if (constant_group < 0)
+        error->all(FLERR, "Fix pfsph/density constant: group '{}' does not exist", arg[iarg + 1]);
+      constant_groupbit = group->bitmask[constant_group];
+      constant_rho = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (constant_rho <= 0.0)
+        error->all(FLERR, "Fix pfsph/density constant density must be > 0, not {}", constant_rho);
+      if (eos.singular(constant_rho))
+        error->all(FLERR,
+                   "Fix pfsph/density constant density {} is beyond the van der Waals limit "
+                   "scale/b = {}",
+                   constant_rho, eos.scale / eos.b);
+      iarg += 3;
+    } else {
+      error->all(FLERR, "Unknown fix pfsph/density keyword '{}'", arg[iarg]);
+    }
+  }
+
+  peratom_flag = 1;
+  size_peratom_cols = 2;
+  peratom_freq = 1;
+  scalar_flag = 1;
+  extscalar = 1;
+  global_freq = 1;
+  energy_global_flag = 1;
+  thermo_energy = 0;    // the EOS energy joins pe only with fix_modify energy yes
+  comm_forward = 2;
+  comm_reverse = 1;
+
+  grow_fields();
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixPfsphDensity::~FixPfsphDensity()
+{
+  memory->destroy(fields);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixPfsphDensity::setmask()
+{
+  int mask = 0;
+  mask |= PRE_FORCE;
+  return mask;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::init()
+{
+  auto pair = dynamic_cast<PairPfsph *>(force->pair_match("pfsph", 1));
+  if (!pair) error->all(FLERR, "Fix pfsph/density requires pair_style pfsph");
+  h = pair->support();
+  kernel = PFSPH::Kernel(h, PFSPH::kernel_alpha(h));
+
+  if (modify->get_fix_by_style("^pfsph/density$").size() > 1)
+    error->all(FLERR, "Only one fix pfsph/density may be defined");
+
+  neighbor->add_request(this);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::init_list(int, NeighList *ptr)
+{
+  list = ptr;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::setup_pre_force(int vflag)
+{
+  check_group_coverage();
+  pre_force(vflag);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::pre_force(int)
+{
+  if (atom->nmax > nmax) grow_fields();
+  compute_density();
+  compute_pressure();
+  comm->forward_comm(this);
+}
+
+/* ----------------------------------------------------------------------
+   every atom that pair pfsph acts on must be in the fix group: the SPH sums
+   run over fluid and wall atoms alike
+------------------------------------------------------------------------- */
+
+void FixPfsphDensity::check_group_coverage()
+{
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  bigint outside = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (!(mask[i] & groupbit)) outside++;
+  bigint outside_all = 0;
+  MPI_Allreduce(&outside, &outside_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (outside_all > 0)
+    error->all(FLERR,
+               "Fix pfsph/density: {} atoms are outside group {}; the SPH sums run over every "
+               "atom, so use group all",
+               outside_all, group->names[igroup]);
+}
+
+/* ----------------------------------------------------------------------
+   rho_i = sum_j m_j W(r_ij, h), self term included (eq. 16)
+------------------------------------------------------------------------- */
+
+void FixPfsphDensity::compute_density()
+{
+  double **x = atom->x;
+  const int *type = atom->type;
+  const double *mass = atom->mass;
+  const double *rmass = atom->rmass;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const double hsq = h * h;
+  const double w0 = kernel.value(0.0);
+
+  for (int i = 0; i < nlocal; i++) fields[i][0] = (rmass ? rmass[i] : mass[type[i]]) * w0;
+  for (int i = nlocal; i < nall; i++) fields[i][0] = 0.0;
+
+  // half neighbour list: each pair once, ghost sums sent home below
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
+    const double mi = rmass ? rmass[i] : mass[type[i]];
+    double rho = 0.0;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double delx = xtmp - x[j][0];
+      const double dely = ytmp - x[j][1];
+      const double delz = ztmp - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= hsq) continue;
+      const double w = kernel.value(sqrt(rsq));
+      rho += (rmass ? rmass[j] : mass[type[j]]) * w;
+      if (newton_pair || j < nlocal) fields[j][0] += mi * w;
+    }
+    fields[i][0] += rho;
+  }
+  if (newton_pair) comm->reverse_comm(this);
+
+  if (constant_groupbit) {
+    const int *mask = atom->mask;
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & constant_groupbit) fields[i][0] = constant_rho;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   P_i from the EOS; a van der Waals EOS beyond its singularity stops the run
+   naming the atom with the lowest ID that crossed it
+------------------------------------------------------------------------- */
+
+void FixPfsphDensity::compute_pressure()
+{
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  tagint bad = MAXTAGINT;
+  double bad_rho = 0.0;
+
+  for (int i = 0; i < nlocal; i++) {
+    const double rho = fields[i][0];
+    if (eos.singular(rho) && tag[i] < bad) {
+      bad = tag[i];
+      bad_rho = rho;
+    }
+    fields[i][1] = eos.pressure(rho);
+  }
+
+  tagint bad_all;
+  MPI_Allreduce(&bad, &bad_all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (bad_all == MAXTAGINT) return;
+
+  double rho_mine = (bad == bad_all) ? bad_rho : 0.0, rho_all = 0.0;
+  MPI_Allreduce(&rho_mine, &rho_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  error->all(FLERR,
+             "Fix pfsph/density: van der Waals EOS is singular for atom {} at step {}: density "
+             "{} reaches the limit scale/b = {} (b*rho/scale >= 1). Raise 'scale' so that the "
+             "fluid density stays below scale/b (see the fix pfsph/density doc page)",
+             bad_all, update->ntimestep, rho_all, eos.scale / eos.b);
+}
+
+/* ----------------------------------------------------------------------
+   EOS internal energy sum_i m_i u(rho_i)
+------------------------------------------------------------------------- */
+
+double FixPfsphDensity::compute_scalar()
+{
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  const double *mass = atom->mass;
+  const double *rmass = atom->rmass;
+  double energy = 0.0;
+  for (int i = 0; i < nlocal; i++)
+    energy += (rmass ? rmass[i] : mass[type[i]]) * eos.internal_energy(fields[i][0]);
+  double energy_all = 0.0;
+  MPI_Allreduce(&energy, &energy_all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return energy_all;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixPfsphDensity::pack_forward_comm(int n, int *sendlist, double *buf, int, int *)
+{
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    const int j = sendlist[k];
+    buf[m++] = fields[j][0];
+    buf[m++] = fields[j][1];
+  }
+  return m;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++) {
+    fields[i][0] = buf[m++];
+    fields[i][1] = buf[m++];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixPfsphDensity::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++) buf[m++] = fields[i][0];
+  return m;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  for (int k = 0; k < n; k++) fields[list[k]][0] += buf[k];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::grow_fields()
+{
+  const int old = nmax;
+  nmax = atom->nmax;
+  memory->grow(fields, nmax, 2, "pfsph/density:fields");
+  for (int i = old; i < nmax; i++) fields[i][0] = fields[i][1] = 0.0;
+  array_atom = fields;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixPfsphDensity::memory_usage()
+{
+  return 2.0 * nmax * sizeof(double);
+}

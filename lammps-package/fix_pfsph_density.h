@@ -1,0 +1,78 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   pfsph - pairwise-force SPH for LAMMPS
+
+   fix pfsph/density: the hub of the pfsph styles.  Owns the per-atom
+   summation density (eq. 16) and the pressure from the equation of state
+   (eq. 17 or a linear EOS), computes both before every force evaluation and
+   sends them to ghost atoms.  pair_style pfsph and fix pfsph/dt read them.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(pfsph/density,FixPfsphDensity);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_PFSPH_DENSITY_H
+#define LMP_FIX_PFSPH_DENSITY_H
+
+#include "fix.h"
+#include "pfsph_kernel.h"
+
+namespace LAMMPS_NS {
+
+// equation of state P(rho) with its sound speed and specific internal energy
+struct PfsphEquationOfState {
+  enum Kind { VDW, LINEAR };
+  Kind kind = VDW;
+  // van der Waals (eq. 17) in the scaled density rhohat = rho / scale
+  double kT = 0.0, a = 0.0, b = 0.0, scale = 1.0;
+  // linear: P = c^2 (rho - rho0) + p0
+  double c = 0.0, rho0 = 0.0, p0 = 0.0;
+
+  double pressure(double rho) const;
+  double sound_speed_sq(double rho) const;     // dP/drho
+  double internal_energy(double rho) const;    // u(rho) per unit mass, du/drho = P/rho^2
+  bool singular(double rho) const { return kind == VDW && b * rho >= scale; }
+};
+
+class FixPfsphDensity : public Fix {
+ public:
+  FixPfsphDensity(class LAMMPS *, int, char **);
+  ~FixPfsphDensity() override;
+  int setmask() override;
+  void init() override;
+  void init_list(int, class NeighList *) override;
+  void setup_pre_force(int) override;
+  void pre_force(int) override;
+  double compute_scalar() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
+
+  // per-atom state, local and ghost atoms: fields[i][0] = rho, fields[i][1] = P
+  double **fields;
+  PfsphEquationOfState eos;
+
+  double sound_speed_sq(double rho) const { return eos.sound_speed_sq(rho); }
+
+ private:
+  int nmax;
+  double h;                 // kernel support, from pair_style pfsph
+  PFSPH::Kernel kernel;
+  int constant_group, constant_groupbit;
+  double constant_rho;
+  class NeighList *list;
+
+  void grow_fields();
+  void check_group_coverage();
+  void compute_density();
+  void compute_pressure();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,66 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   pfsph - pairwise-force SPH for LAMMPS
+
+   pair_style pfsph: the momentum equation of Kordilla, Tartakovsky & Geyer
+   (2013), eq. 13 - SPH pressure gradient, Morris viscosity and the pairwise
+   cohesion/adhesion force F_ij of eq. 15.  Density and pressure come from
+   fix pfsph/density.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(pfsph,PairPfsph);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_PFSPH_H
+#define LMP_PAIR_PFSPH_H
+
+#include "pair.h"
+#include "pfsph_kernel.h"
+
+namespace LAMMPS_NS {
+
+class PairPfsph : public Pair {
+ public:
+  PairPfsph(class LAMMPS *);
+  ~PairPfsph() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
+  void *extract(const char *, int &) override;
+
+  double support() const { return cut_global; }
+  double max_viscosity() const;
+
+  enum Cohesion { EACH, SHARED };
+
+ protected:
+  double cut_global;                 // kernel support h
+  double coh_A, coh_B;               // cohesion amplitudes A, B (eq. 15)
+  double coh_f1, coh_f2;             // W1, W2 supports as fractions of h
+  int cohesion;                      // EACH or SHARED normalisation of W1, W2
+  double **s, **mu;                  // per type pair: interaction strength, viscosity
+  double **coh1, **coh2;             // s*A*alpha_1 and s*B*alpha_2
+  PFSPH::Kernel kernel, kernel1, kernel2;    // W(h), W1(h1) and W2(h2) with unit amplitude
+  class FixPfsphDensity *density;
+
+  void allocate();
+  void setup_kernels();
+  double cohesion_force(int, int, double) const;
+  double cohesion_energy(int, int, double) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
