@@ -1,0 +1,166 @@
+"""Scenes: drops, walls, films, placement, data files and JSON metadata."""
+
+import json
+
+import numpy as np
+import pytest
+
+from pfsph import scene
+from pfsph.errors import ParameterError
+
+
+def test_droplet_radius_and_density():
+    d = scene.droplet(radius=3.0, seed=1)
+    assert d.n_fluid == round(39.2 * 4 / 3 * np.pi * 27)
+    r = np.linalg.norm(d.positions, axis=1)
+    assert r.max() <= 3.0
+    # uniform ball: half of the particles inside r = R / 2^(1/3)
+    assert np.mean(r < 3.0 / 2 ** (1 / 3)) == pytest.approx(0.5, abs=0.02)
+
+
+def test_droplet_from_count_and_lattice():
+    d = scene.droplet(n_particles=902)
+    assert d.metadata["parameters"]["radius"] == pytest.approx(1.77, abs=0.01)  # paper: 902 <-> 1.77 h
+    lat = scene.droplet(radius=3.0, placement="lattice")
+    assert lat.n_fluid == pytest.approx(39.2 * 4 / 3 * np.pi * 27, rel=0.05)
+    nn = np.sort(np.linalg.norm(lat.positions[:50, None] - lat.positions[None], axis=-1), axis=1)[:, 1]
+    assert nn.min() == pytest.approx((4 / 39.2) ** (1 / 3) / np.sqrt(2), rel=1e-6)
+
+
+def test_flat_wall_density_and_thickness():
+    w = scene.flat_wall(8.0, 6.0, thickness=1.0)
+    z = w.positions[:, 2]
+    assert z.max() - z.min() >= 1.0
+    layers = np.unique(np.round(z, 6)).size
+    volume = 8.0 * 6.0 * layers * w.metadata["parameters"]["layer_spacing"]
+    assert w.n_wall / volume == pytest.approx(39.2, rel=1e-9)
+    # tiles the periodic box: x spacing divides the box
+    xs = np.unique(np.round(w.positions[:, 0], 6))
+    assert np.allclose(np.diff(xs), 8.0 / xs.size)
+
+
+def _top_heights(wall):
+    nx, ny = wall.metadata["parameters"]["grid"]
+    lx, ly = wall.lengths[:2]
+    i = np.floor(wall.positions[:, 0] / (lx / nx)).astype(int)
+    j = np.floor(wall.positions[:, 1] / (ly / ny)).astype(int)
+    top = np.full((nx, ny), -np.inf)
+    np.maximum.at(top, (i, j), wall.positions[:, 2])
+    return top, lx / nx, ly / ny
+
+
+@pytest.mark.parametrize("zeta", [0.25, 0.5, 0.75])
+def test_rough_wall_hurst_and_rms(zeta):
+    w = scene.rough_wall(16.0, 16.0, zeta, rms=0.4, seed=7)
+    top, dx, dy = _top_heights(w)
+    p = w.metadata["parameters"]
+    measured = scene.measure_hurst(top, dx, dy, p["lambda_min"], p["lambda_max"], "psd")
+    assert measured == pytest.approx(zeta, abs=0.05)
+    assert w.metadata["measured"]["hurst_psd"] == pytest.approx(zeta, abs=0.05)
+    assert top.std() == pytest.approx(0.4, rel=1e-6)
+    # filled below the surface for at least h
+    assert top.min() - w.positions[:, 2].min() >= 1.0
+
+
+def test_rough_wall_hhc_orders_with_zeta():
+    hhc = [scene.rough_wall(16.0, 16.0, z, 0.4, seed=2).metadata["measured"]["hurst_hhc"]
+           for z in (0.25, 0.5, 0.75)]
+    assert hhc[0] < hhc[1] < hhc[2]
+    assert hhc[1] == pytest.approx(0.5, abs=0.08)
+
+
+def test_rough_wall_seed_reproducible():
+    a = scene.rough_wall(8.0, 8.0, 0.5, 0.3, seed=11)
+    b = scene.rough_wall(8.0, 8.0, 0.5, 0.3, seed=11)
+    c = scene.rough_wall(8.0, 8.0, 0.5, 0.3, seed=12)
+    np.testing.assert_array_equal(a.positions, b.positions)
+    assert not np.array_equal(a.height_map, c.height_map)
+
+
+def test_rough_wall_bad_parameters():
+    for bad in (0.0, 1.0, -0.2, 1.5):
+        with pytest.raises(ParameterError, match=r"Hurst exponent.*\(0, 1\)"):
+            scene.rough_wall(8.0, 8.0, bad, 0.3)
+    with pytest.raises(ParameterError, match="lambda_min"):
+        scene.rough_wall(8.0, 8.0, 0.5, 0.3, lambda_min=0.1)
+    with pytest.raises(ParameterError, match="thickness"):
+        scene.flat_wall(8.0, 8.0, thickness=0.5)
+
+
+def test_prewet_film_mass_per_area():
+    w = scene.flat_wall(8.0, 8.0)
+    wet = scene.prewet(w, 0.4, seed=3)
+    film = wet.positions[wet.types == 1]
+    assert len(film) == pytest.approx(39.2 * 0.4 * 64, abs=1)
+    above = film[:, 2] - w.metadata["wall_top"]
+    assert above.min() > 0 and above.max() <= 0.4
+
+
+def test_prewet_rough_follows_surface():
+    w = scene.rough_wall(8.0, 8.0, 0.5, 0.3, seed=1)
+    wet = scene.prewet(w, 0.3, seed=1)
+    film = wet.positions[wet.types == 1]
+    np.testing.assert_allclose(film[:, 2] - w.surface(film[:, 0], film[:, 1]), 0.15, atol=1e-9)
+
+
+def test_place_droplet_resting_and_gap(tmp_path):
+    w = scene.flat_wall(12.0, 12.0)
+    d = scene.droplet(radius=2.0, seed=4)
+    rest = scene.place_droplet(w, d)
+    lifted = scene.place_droplet(w, d, gap=0.5)
+    a = scene.spacing()
+    fluid_rest = rest.positions[rest.types == 1]
+    fluid_lift = lifted.positions[lifted.types == 1]
+    assert fluid_rest[:, 2].min() == pytest.approx(w.metadata["wall_top"] + a)
+    assert fluid_lift[:, 2].min() == pytest.approx(w.metadata["wall_top"] + a + 0.5)
+    assert fluid_rest[:, :2].mean(axis=0) == pytest.approx([6.0, 6.0], abs=0.1)
+    data, meta = rest.write(tmp_path / "drop.data")
+    doc = json.loads(meta.read_text())
+    assert doc["counts"] == {"fluid": d.n_fluid, "wall": w.n_wall, "total": d.n_fluid + w.n_wall}
+    assert doc["drop"]["seed"] == 4 and doc["pfsph_version"]
+    text = data.read_text()
+    assert "Masses" in text and "Atoms # atomic" in text and "2 atom types" in text
+    back = scene.read_data(data)
+    assert back.counts() == rest.counts()
+    np.testing.assert_allclose(back.box, rest.box)
+
+
+def test_place_on_prewetted_removes_overlap():
+    w = scene.prewet(scene.flat_wall(10.0, 10.0), 0.4, seed=0)
+    d = scene.droplet(radius=2.0, seed=0)
+    s = scene.place_droplet(w, d)
+    fluid = s.positions[s.types == 1]
+    assert fluid[-d.n_fluid:, 2].min() > w.metadata["wall_top"] + 0.4
+
+
+def test_gravity_vector_eq23():
+    np.testing.assert_allclose(scene.gravity_vector(1.0, 90.0), [1.0, 0.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(scene.gravity_vector(2.0, 0.0), [0.0, 0.0, -2.0], atol=1e-15)
+    g = scene.gravity_vector(1.0, 30.0)
+    assert g[0] == pytest.approx(0.5) and g[2] == pytest.approx(-np.sqrt(3) / 2)
+    with pytest.raises(ParameterError, match="120"):
+        scene.gravity_vector(1.0, 120.0)
+
+
+def test_relaxation_deck_and_carving(tmp_path):
+    box = scene.random_box(6.0, seed=5)
+    data, _ = box.write(tmp_path / "bulk.data")
+    deck = scene.relaxation_deck(str(data), "relaxed.data", viscosity=0.5)
+    for line in ("pair_style      pfsph 1.0 cohesion shared", "pair_coeff      * * 0.0 0.5",
+                 "fix             dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 17.0",
+                 "fix             dt all pfsph/dt", "boundary        p p p"):
+        assert line in deck
+    drop = scene.carve_droplet(data, 2.0)
+    assert drop.n_fluid == pytest.approx(39.2 * 4 / 3 * np.pi * 8, rel=0.1)
+    assert np.linalg.norm(drop.positions, axis=1).max() <= 2.0
+    with pytest.raises(ParameterError, match="does not fit"):
+        scene.carve_droplet(box, 3.5)
+
+
+def test_read_data_errors(tmp_path):
+    bad = tmp_path / "bad.data"
+    bad.write_text("not a data file\n")
+    with pytest.raises(ValueError, match="bad.data"):
+        scene.read_data(bad)
+    with pytest.raises(ValueError, match="does not exist"):
+        scene.read_data(tmp_path / "missing.data")
