@@ -1,0 +1,381 @@
+"""Shared helpers for the pfsph test suite.
+
+Every test drives LAMMPS as a separate process (never the in-process Python
+module), inside pytest's ``tmp_path``.  Import the helpers directly::
+
+    from conftest import run_lammps, read_dump, write_data, parse_thermo
+
+The helpers:
+
+* :func:`run_lammps` -- write a deck into a folder, run ``lmp`` (optionally
+  under ``mpiexec -n N``), return a :class:`LammpsRun` with the log text,
+  raising :class:`LammpsError` (with the log tail) on a non-zero exit.
+* :func:`read_dump` / :func:`read_dump_frames` -- read ``dump custom`` /
+  ``write_dump custom`` text files into numpy arrays sorted by atom id.
+* :func:`write_data` -- write a small ``atom_style atomic`` data file
+  (with optional Velocities section).
+* :func:`parse_thermo` -- thermo tables of a log as dicts of numpy arrays.
+* :func:`load_kernel` -- the one Python kernel implementation,
+  ``python/pfsph/kernel.py``, loaded by path (no reinstall needed).
+
+Fixtures: ``lmp`` (``run_lammps`` bound to ``tmp_path``), ``kernel_module``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import subprocess
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+VENV_BIN = REPO / ".venv" / "bin"
+#: LAMMPS executable (override with the environment variable PFSPH_LMP).
+LMP = Path(os.environ.get("PFSPH_LMP", VENV_BIN / "lmp"))
+#: mpiexec matching the wheel's MPICH (override with PFSPH_MPIEXEC).
+MPIEXEC = Path(os.environ.get("PFSPH_MPIEXEC", VENV_BIN / "mpiexec"))
+KERNEL_PY = REPO / "python" / "pfsph" / "kernel.py"
+
+# Keep runs to one thread each: the test machine has few shared cores.
+_BASE_ENV = {"OMP_NUM_THREADS": "1"}
+
+
+class LammpsError(RuntimeError):
+    """LAMMPS exited with a non-zero status; ``.run`` holds the :class:`LammpsRun`."""
+
+    def __init__(self, message: str, run: "LammpsRun"):
+        super().__init__(message)
+        self.run = run
+
+
+@dataclass
+class LammpsRun:
+    """Result of :func:`run_lammps` (a CompletedProcess-like object).
+
+    Attributes
+    ----------
+    args: the command line that was run.
+    returncode: exit status of ``lmp`` / ``mpiexec``.
+    stdout, stderr: captured screen output of rank 0 and error stream.
+    log: text of the LAMMPS log file (``log.lammps`` in ``workdir``;
+        the screen text if no log file was written).
+    workdir: the folder the deck ran in (dumps and data files land here).
+    deck: path of the input deck.
+    """
+
+    args: list
+    returncode: int
+    stdout: str
+    stderr: str
+    log: str
+    workdir: Path
+    deck: Path
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def output(self) -> str:
+        """Log, stdout and stderr together (for searching error messages)."""
+        return "\n".join((self.log, self.stdout, self.stderr))
+
+    def thermo(self, index: int = -1) -> dict:
+        """Thermo table number ``index`` of the log (default: the last run)."""
+        tables = parse_thermo(self.log)
+        if not tables:
+            raise ValueError(f"no thermo output in log of {self.deck}")
+        return tables[index]
+
+    def path(self, name: str) -> Path:
+        """Path of a file written by the run (relative to ``workdir``)."""
+        return self.workdir / name
+
+    def check_returncode(self) -> None:
+        """Raise :class:`LammpsError` if the run failed."""
+        if self.returncode != 0:
+            raise LammpsError(
+                f"LAMMPS failed (exit {self.returncode}) for {self.deck}\n"
+                f"--- log tail ---\n{_tail(self.output)}",
+                self,
+            )
+
+
+def _tail(text: str, nlines: int = 40) -> str:
+    lines = [ln for ln in text.splitlines() if ln.strip()]
+    return "\n".join(lines[-nlines:])
+
+
+def run_lammps(
+    deck_text: str,
+    tmp_path: Path | str,
+    nprocs: int = 1,
+    vars: Mapping[str, object] | None = None,
+    check: bool = True,
+    *,
+    name: str = "in.lmp",
+    timeout: float = 120.0,
+    extra_args: Sequence[str] = (),
+) -> LammpsRun:
+    """Run a LAMMPS deck in ``tmp_path`` and return a :class:`LammpsRun`.
+
+    Parameters
+    ----------
+    deck_text: the input deck (text).  Paths inside it are relative to
+        ``tmp_path``, which is the working directory of the run.
+    tmp_path: folder to run in (created if missing).
+    nprocs: MPI ranks; ``> 1`` runs under the venv's ``mpiexec -n nprocs``.
+    vars: LAMMPS index variables, passed as ``-var NAME VALUE`` (a sequence
+        value gives several words).
+    check: raise :class:`LammpsError` with the log tail if exit != 0.
+    name: file name of the deck (several decks may share one folder).
+    timeout: seconds before the run is killed (raises subprocess.TimeoutExpired).
+    extra_args: further command-line words for ``lmp``.
+    """
+    workdir = Path(tmp_path)
+    workdir.mkdir(parents=True, exist_ok=True)
+    deck = workdir / name
+    deck.write_text(deck_text)
+    logfile = workdir / (Path(name).stem + ".log")
+    if logfile.exists():
+        logfile.unlink()
+    args = [str(LMP), "-in", deck.name, "-log", logfile.name, "-nocite"]
+    for key, value in (vars or {}).items():
+        words = [str(v) for v in value] if isinstance(value, (list, tuple)) else [str(value)]
+        args += ["-var", str(key), *words]
+    args += list(extra_args)
+    if nprocs > 1:
+        args = [str(MPIEXEC), "-n", str(nprocs), *args]
+    env = dict(os.environ)
+    env.update(_BASE_ENV)
+    proc = subprocess.run(
+        args, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env
+    )
+    log = logfile.read_text(errors="replace") if logfile.exists() else proc.stdout
+    run = LammpsRun(args, proc.returncode, proc.stdout, proc.stderr, log, workdir, deck)
+    if check:
+        run.check_returncode()
+    return run
+
+
+# ---------------------------------------------------------------------------
+# log parsing
+
+
+def parse_thermo(log_text: str) -> list[dict]:
+    """Thermo tables of a LAMMPS log, one dict per ``run``.
+
+    Each dict maps a column name as printed in the header (``Step``, ``PotEng``,
+    ``f_dens``, ``v_x`` ...) to a float numpy array.  Only the default
+    one-line-per-step thermo format (``thermo_style one/custom``) is read;
+    use ``thermo_modify format float %.17g`` in decks that compare numbers.
+    """
+    tables: list[dict] = []
+    header: list[str] | None = None
+    rows: list[list[float]] = []
+
+    def close():
+        if header is not None:
+            data = np.array(rows, dtype=float).reshape(-1, len(header))
+            tables.append({h: data[:, k] for k, h in enumerate(header)})
+
+    for line in log_text.splitlines():
+        words = line.split()
+        if header is None:
+            if words and words[0] == "Step":
+                header, rows = words, []
+            continue
+        if line.startswith("Loop time") or len(words) != len(header):
+            close()
+            header = None
+            if words and words[0] == "Step":
+                header, rows = words, []
+            continue
+        try:
+            rows.append([float(w) for w in words])
+        except ValueError:
+            close()
+            header = None
+    close()
+    return tables
+
+
+# ---------------------------------------------------------------------------
+# dump files
+
+
+@dataclass
+class DumpFrame:
+    """One snapshot of a ``dump custom`` file, rows sorted by ``id``.
+
+    ``data`` maps column names (as in the ITEM: ATOMS line, e.g. ``fx`` or
+    ``f_dens[1]``) to numpy arrays; ``frame["fx"]`` is a shortcut.
+    ``box`` is a (3, 2) array of lo/hi bounds (orthogonal boxes), ``boundary``
+    the boundary words (``pp pp pp``).
+    """
+
+    timestep: int
+    natoms: int
+    box: np.ndarray
+    boundary: list
+    data: dict
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.data[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.data
+
+    @property
+    def columns(self) -> list:
+        return list(self.data)
+
+    def vec(self, *names: str) -> np.ndarray:
+        """Columns stacked as an (N, len(names)) array, e.g. ``vec('fx','fy','fz')``."""
+        return np.column_stack([self.data[n] for n in names])
+
+    @property
+    def volume(self) -> float:
+        return float(np.prod(self.box[:, 1] - self.box[:, 0]))
+
+
+def read_dump_frames(path: Path | str) -> list[DumpFrame]:
+    """All snapshots of a ``dump custom`` text file (each sorted by id)."""
+    lines = Path(path).read_text().splitlines()
+    frames: list[DumpFrame] = []
+    k = 0
+    while k < len(lines):
+        if not lines[k].startswith("ITEM: TIMESTEP"):
+            k += 1
+            continue
+        timestep = int(lines[k + 1])
+        assert lines[k + 2].startswith("ITEM: NUMBER OF ATOMS"), lines[k + 2]
+        natoms = int(lines[k + 3])
+        bounds_line = lines[k + 4].split()
+        boundary = bounds_line[3:] if "xy" not in bounds_line else bounds_line[6:]
+        box = np.array([[float(v) for v in lines[k + 5 + d].split()[:2]] for d in range(3)])
+        cols = lines[k + 8].split()[2:]
+        start = k + 9
+        body = lines[start : start + natoms]
+        arr = np.array([[float(v) for v in ln.split()] for ln in body], dtype=float)
+        arr = arr.reshape(natoms, len(cols))
+        if "id" in cols:
+            arr = arr[np.argsort(arr[:, cols.index("id")], kind="stable")]
+        data = {}
+        for j, c in enumerate(cols):
+            col = arr[:, j]
+            data[c] = col.astype(np.int64) if c in ("id", "type", "mol", "proc") else col
+        frames.append(DumpFrame(timestep, natoms, box, boundary, data))
+        k = start + natoms
+    if not frames:
+        raise ValueError(f"no snapshot in dump file {path}")
+    return frames
+
+
+def read_dump(path: Path | str, index: int = -1) -> DumpFrame:
+    """Snapshot number ``index`` (default the last) of a dump file, sorted by id."""
+    return read_dump_frames(path)[index]
+
+
+# ---------------------------------------------------------------------------
+# data files
+
+
+def _fmt(value) -> str:
+    """Shortest round-trip text of a float."""
+    return repr(float(value))
+
+
+def write_data(
+    path: Path | str,
+    positions,
+    types,
+    masses: Mapping[int, float] | Sequence[float],
+    box,
+    velocities=None,
+    ids=None,
+    ntypes: int | None = None,
+    title: str = "pfsph test data",
+) -> Path:
+    """Write an ``atom_style atomic`` data file with full float precision.
+
+    Parameters
+    ----------
+    positions: (N, 3) coordinates.
+    types: (N,) integer atom types (1-based).
+    masses: per-type masses, as {type: mass} or a sequence for types 1..n.
+    box: (3, 2) lo/hi bounds, or a length-3 sequence of box lengths (lo = 0).
+    velocities: optional (N, 3); adds a Velocities section.
+    ids: optional atom ids (default 1..N).
+    ntypes: number of atom types (default: the largest of types/masses).
+    Returns the path written.
+    """
+    x = np.asarray(positions, dtype=float).reshape(-1, 3)
+    t = np.asarray(types, dtype=int).reshape(-1)
+    n = len(x)
+    if len(t) != n:
+        raise ValueError("positions and types differ in length")
+    idx = np.arange(1, n + 1) if ids is None else np.asarray(ids, dtype=int)
+    if isinstance(masses, Mapping):
+        mass_items = sorted((int(k), float(v)) for k, v in masses.items())
+    else:
+        mass_items = [(k + 1, float(v)) for k, v in enumerate(masses)]
+    nt = ntypes or max([int(t.max()) if n else 1] + [k for k, _ in mass_items])
+    b = np.asarray(box, dtype=float)
+    if b.shape == (3,):
+        b = np.column_stack([np.zeros(3), b])
+    g = _fmt
+    out = [title, "", f"{n} atoms", f"{nt} atom types", ""]
+    for d, name in enumerate("xyz"):
+        out.append(f"{g(b[d, 0])} {g(b[d, 1])} {name}lo {name}hi")
+    out += ["", "Masses", ""]
+    out += [f"{k} {g(m)}" for k, m in mass_items]
+    out += ["", "Atoms # atomic", ""]
+    out += [f"{i} {ty} {g(p[0])} {g(p[1])} {g(p[2])}" for i, ty, p in zip(idx, t, x)]
+    if velocities is not None:
+        v = np.asarray(velocities, dtype=float).reshape(n, 3)
+        out += ["", "Velocities", ""]
+        out += [f"{i} {g(u[0])} {g(u[1])} {g(u[2])}" for i, u in zip(idx, v)]
+    out.append("")
+    path = Path(path)
+    path.write_text("\n".join(out))
+    return path
+
+
+# ---------------------------------------------------------------------------
+# kernel module
+
+
+def load_kernel():
+    """``python/pfsph/kernel.py`` loaded by path as module ``pfsph_kernel_src``."""
+    name = "pfsph_kernel_src"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, KERNEL_PY)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+# ---------------------------------------------------------------------------
+# fixtures
+
+
+@pytest.fixture
+def lmp(tmp_path):
+    """``run_lammps`` with ``tmp_path`` bound: ``lmp(deck, nprocs=2, vars={...})``."""
+
+    def _run(deck_text, nprocs=1, vars=None, check=True, **kw):
+        return run_lammps(deck_text, tmp_path, nprocs=nprocs, vars=vars, check=check, **kw)
+
+    return _run
+
+
+@pytest.fixture(scope="session")
+def kernel_module():
+    """The Python kernel implementation (``python/pfsph/kernel.py``)."""
+    return load_kernel()
