@@ -1,0 +1,150 @@
+"""LAMMPS pfsph forces, densities, pressures and energies vs reference_model.py.
+
+A seeded random configuration of two atom types ("fluid" type 1, mass 1;
+"wall" type 2, mass 1.5, with its own s/mu for 1-2 and 2-2 pairs) with
+random velocities fills a periodic box of 3.3 h per side, so that ghost
+atoms and periodic self images matter.  After ``run 0`` the per-atom
+acceleration f/m, density rho and pressure P from a full-precision dump are
+compared with the brute-force numpy reference.  The error norm: for each
+quantity, max_i |lammps_i - ref_i| / max_i |ref_i| (the max |component| over
+all atoms for f/m) must be below 1e-10.  Thermo ``pe`` (with ``fix_modify
+energy no``: the cohesion energy only) and the fix scalar ``f_dens``
+(sum m u(rho)) are compared with the reference sums to 1e-10 relative, and
+with ``fix_modify energy yes`` pe must be their sum.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import reference_model as ref
+from conftest import read_dump, run_lammps, write_data
+
+RTOL = 1e-10
+MASSES = np.array([0.0, 1.0, 1.5])
+# symmetric per-type-pair s and mu, all three pairs different
+S = np.array([[0, 0, 0], [0, 0.05, 0.08], [0, 0.08, 0.03]], dtype=float)
+MU = np.array([[0, 0, 0], [0, 0.10, 0.25], [0, 0.25, 0.05]], dtype=float)
+
+VDW = ref.VdwEOS(kT=1.6, a=3.0, b=1.0 / 3.0, scale=40.0)
+LINEAR = ref.LinearEOS(c=2.0, rho0=10.0, p0=0.7)
+
+
+def make_config(seed, h, natoms=400, wall_fraction=0.25, box_over_h=3.3):
+    """Random positions/velocities/types in a periodic cube of side box_over_h*h."""
+    rng = np.random.default_rng(seed)
+    length = box_over_h * h
+    x = rng.uniform(0.0, length, size=(natoms, 3))
+    v = rng.normal(0.0, 0.3, size=(natoms, 3))
+    types = np.where(rng.uniform(size=natoms) < wall_fraction, 2, 1)
+    box = np.array([[0.0, length]] * 3)
+    return x, v, types, box
+
+
+def pair_style_line(model: ref.Model, keywords: bool) -> str:
+    words = [f"pair_style pfsph {model.h!r}"]
+    if keywords:
+        words.append(f"A {model.A!r} B {model.B!r} h1 {model.f1!r} h2 {model.f2!r}")
+    words.append(f"cohesion {model.cohesion}")
+    return " ".join(words)
+
+
+def build_deck(model, keywords=False, constant_rho=None, newton="on"):
+    coeffs = "\n".join(
+        f"pair_coeff {a} {b} {float(S[a, b])!r} {float(MU[a, b])!r}" for a, b in ((1, 1), (1, 2), (2, 2))
+    )
+    constant = f" constant wall {constant_rho!r}" if constant_rho is not None else ""
+    return f"""units lj
+atom_style atomic
+boundary p p p
+newton {newton}
+comm_modify vel yes
+read_data config.data
+group wall type 2
+{pair_style_line(model, keywords)}
+{coeffs}
+fix dens all pfsph/density {model.eos.fix_args()}{constant}
+fix_modify dens energy no
+thermo_style custom step pe f_dens
+thermo_modify norm no format float %.17g
+run 0
+write_dump all custom dump.txt id type x y z vx vy vz fx fy fz f_dens[1] f_dens[2] modify format float %.17g
+fix_modify dens energy yes
+run 0
+"""
+
+
+def max_rel_error(got, want):
+    got, want = np.asarray(got, float), np.asarray(want, float)
+    norm = np.max(np.abs(want))
+    assert norm > 0.0, "reference quantity is identically zero: test would be vacuous"
+    return float(np.max(np.abs(got - want)) / norm)
+
+
+def check_case(tmp_path, model, seed, keywords=False, constant_rho=None, nprocs=1, newton="on"):
+    x, v, types, box = make_config(seed, model.h)
+    write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
+    run = run_lammps(build_deck(model, keywords, constant_rho, newton), tmp_path, nprocs=nprocs)
+    dump = read_dump(tmp_path / "dump.txt")
+    assert dump.natoms == len(x)
+    np.testing.assert_array_equal(dump["type"], types)
+    np.testing.assert_array_equal(dump.vec("x", "y", "z"), x)
+
+    mask = types == 2 if constant_rho is not None else None
+    want = ref.evaluate(model, x, v, types, box, constant_mask=mask, constant_rho=constant_rho)
+    assert want.pairs.i.size > 20 * len(x), "too few pairs for a meaningful comparison"
+    # the configuration must really use periodic images (pairs across the boundary)
+    crossing = np.any(np.abs(x[want.pairs.i] - x[want.pairs.j] - want.pairs.d) > 1e-12, axis=1)
+    assert crossing.sum() > 100
+
+    errors = {
+        "rho": max_rel_error(dump["f_dens[1]"], want.rho),
+        "P": max_rel_error(dump["f_dens[2]"], want.P),
+        "f/m": max_rel_error(dump.vec("fx", "fy", "fz") / MASSES[types][:, None], want.accel),
+    }
+    assert max(errors.values()) < RTOL, errors
+
+    plain, with_eos = run.thermo(0), run.thermo(1)
+    pe, eos_energy = plain["PotEng"][0], plain["f_dens"][0]
+    assert pe == pytest.approx(want.pair_energy, rel=RTOL, abs=0.0)
+    assert eos_energy == pytest.approx(want.eos_energy, rel=RTOL, abs=0.0)
+    assert with_eos["PotEng"][0] == pytest.approx(want.pair_energy + want.eos_energy, rel=RTOL)
+    return want
+
+
+def model_for(eos, cohesion="shared", h=1.0, **kw):
+    return ref.Model(h=h, eos=eos, s=S, mu=MU, masses=MASSES, cohesion=cohesion, **kw)
+
+
+@pytest.mark.parametrize("cohesion", ["each", "shared"])
+def test_vdw(tmp_path, cohesion):
+    want = check_case(tmp_path, model_for(VDW, cohesion), seed=11)
+    # nothing near the van der Waals singularity b rho / S = 1
+    assert np.max(VDW.b * want.rho / VDW.scale) < 0.6
+
+
+def test_linear_eos_with_p0(tmp_path):
+    check_case(tmp_path, model_for(LINEAR, "shared"), seed=12)
+
+
+def test_nondefault_cohesion_and_cutoff(tmp_path):
+    model = model_for(VDW, "each", h=1.3, A=3.0, B=-1.5, f1=0.6, f2=0.9)
+    check_case(tmp_path, model, seed=13, keywords=True)
+
+
+def test_constant_wall_density(tmp_path):
+    want = check_case(tmp_path, model_for(VDW, "shared"), seed=14, constant_rho=11.5)
+    assert np.count_nonzero(want.rho == 11.5) > 50
+
+
+def test_two_ranks_newton_off(tmp_path):
+    check_case(tmp_path, model_for(LINEAR, "each", h=1.3), seed=15, nprocs=2, newton="off")
+
+
+def test_reference_detects_wrong_cohesion_mode(tmp_path):
+    """The comparison is sensitive: 'each' vs 'shared' amplitudes differ visibly."""
+    x, v, types, box = make_config(16, 1.0)
+    each = ref.evaluate(model_for(VDW, "each"), x, v, types, box)
+    shared = ref.evaluate(model_for(VDW, "shared"), x, v, types, box)
+    assert max_rel_error(each.accel, shared.accel) > 1e-3
