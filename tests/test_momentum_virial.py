@@ -1,0 +1,156 @@
+"""Momentum conservation, virial bookkeeping and Pair::single() of pair pfsph.
+
+(a) An isolated cluster (``boundary f f f``, no walls, no external force)
+    with random velocities: the total force vanishes,
+    |sum_i f_i| < 1e-10 sum_i |f_i|, for newton on/off and 1/2 ranks.
+(b) The per-atom virial summed over atoms equals minus the global virial:
+    sum_i stress/atom_i[k] = -p_virial[k] V for all six components
+    (xx yy zz xy xz yz), to 1e-10 relative to max_k |p_virial[k] V|, with
+    newton on (global virial from fdotr) and off (from ev_tally), and both
+    equal the reference sum over pairs of r_ij,a F_ij,b.  The velocities are
+    random, so the viscous forces are not central and xy != yx matters.
+(c) ``compute pair/local dist eng force`` (Pair::single: the central
+    pressure + cohesion part, and the cohesion energy) against the reference
+    per pair.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import reference_model as ref
+from conftest import read_dump, run_lammps, write_data
+from test_reference_forces import MASSES, MU, S, VDW, make_config, model_for
+
+HEADER = """units lj
+atom_style atomic
+boundary {boundary}
+newton {newton}
+comm_modify vel yes
+read_data config.data
+pair_style pfsph {h!r} cohesion each
+pair_coeff 1 1 {s11!r} {mu11!r}
+pair_coeff 1 2 {s12!r} {mu12!r}
+pair_coeff 2 2 {s22!r} {mu22!r}
+fix dens all pfsph/density {eos}
+"""
+
+
+def header(boundary="p p p", newton="on", h=1.0):
+    return HEADER.format(
+        boundary=boundary, newton=newton, h=h, eos=VDW.fix_args(),
+        s11=float(S[1, 1]), mu11=float(MU[1, 1]), s12=float(S[1, 2]), mu12=float(MU[1, 2]),
+        s22=float(S[2, 2]), mu22=float(MU[2, 2]),
+    )
+
+
+def cluster(seed, natoms=300, radius=1.4, centre=5.0):
+    rng = np.random.default_rng(seed)
+    pts = []
+    while len(pts) < natoms:
+        p = rng.uniform(-radius, radius, size=3)
+        if p @ p < radius * radius:
+            pts.append(p)
+    x = np.array(pts) + centre
+    v = rng.normal(0.0, 0.5, size=(natoms, 3))
+    types = np.where(rng.uniform(size=natoms) < 0.3, 2, 1)
+    return x, v, types
+
+
+@pytest.mark.parametrize("newton,nprocs", [("on", 1), ("off", 1), ("on", 2), ("off", 2)])
+def test_isolated_cluster_total_force_is_zero(tmp_path, newton, nprocs):
+    x, v, types = cluster(21)
+    box = np.array([[0.0, 10.0]] * 3)
+    write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
+    deck = header("f f f", newton) + """run 0
+write_dump all custom dump.txt id fx fy fz modify format float %.17g
+"""
+    run_lammps(deck, tmp_path, nprocs=nprocs)
+    f = read_dump(tmp_path / "dump.txt").vec("fx", "fy", "fz")
+    total = np.abs(f.sum(axis=0))
+    scale = np.abs(f).sum()
+    assert scale > 1.0, "forces too small for a meaningful check"
+    assert np.all(total < 1e-10 * scale), (total, scale)
+    # and the forces themselves are right (not e.g. all zero by symmetry)
+    model = model_for(VDW, "each")
+    want = ref.evaluate(model, x, v, types, box=None)
+    assert np.max(np.abs(f - want.force)) < 1e-10 * np.max(np.abs(want.force))
+
+
+VIRIAL_DECK = """compute sa all stress/atom NULL virial
+compute ssum all reduce sum c_sa[1] c_sa[2] c_sa[3] c_sa[4] c_sa[5] c_sa[6]
+compute pv all pressure NULL virial
+thermo_style custom step vol c_ssum[1] c_ssum[2] c_ssum[3] c_ssum[4] c_ssum[5] c_ssum[6] c_pv[1] c_pv[2] c_pv[3] c_pv[4] c_pv[5] c_pv[6]
+thermo_modify norm no format float %.17g
+run 0
+"""
+
+
+@pytest.mark.parametrize("newton,nprocs", [("on", 1), ("off", 1), ("off", 2)])
+def test_per_atom_virial_sums_to_global(tmp_path, newton, nprocs):
+    x, v, types, box = make_config(22, 1.0, natoms=350)
+    write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
+    run = run_lammps(header("p p p", newton) + VIRIAL_DECK, tmp_path, nprocs=nprocs)
+    t = run.thermo()
+    volume = t["Volume"][0]
+    assert volume == pytest.approx(3.3**3, rel=1e-14)
+    per_atom = np.array([t[f"c_ssum[{k}]"][0] for k in range(1, 7)])
+    global_virial = np.array([t[f"c_pv[{k}]"][0] for k in range(1, 7)]) * volume
+    scale = np.max(np.abs(global_virial))
+    np.testing.assert_allclose(per_atom, -global_virial, rtol=0.0, atol=1e-10 * scale)
+
+    result = ref.evaluate(model_for(VDW, "each"), x, v, types, box)
+    want = result.virial
+    np.testing.assert_allclose(global_virial, want, rtol=0.0, atol=1e-10 * np.max(np.abs(want)))
+    # viscous forces are not central: the virial tensor is measurably asymmetric
+    # (sum r_y F_x differs from the xy component sum r_x F_y)
+    yx = 0.5 * np.sum(result.pairs.d[:, 1] * _pair_forces(result, v, types)[:, 0])
+    assert abs(yx - want[3]) > 1e-6 * scale
+
+
+def _pair_forces(result, v, types):
+    """Per ordered pair force vectors of the reference (pressure + cohesion + viscosity)."""
+    model = model_for(VDW, "each")
+    p = result.pairs
+    m = MASSES[types]
+    e = p.d / p.r[:, None]
+    dwdr = ref.K.kernel_dr(p.r, model.h)
+    visc = (2.0 * MU[types[p.i], types[p.j]] * m[p.i] * m[p.j] * dwdr
+            / (result.rho[p.i] * result.rho[p.j] * p.r))[:, None] * (v[p.i] - v[p.j])
+    return result.central[:, None] * e + visc
+
+
+def test_pair_local_single(tmp_path):
+    x, v, types, box = make_config(23, 1.0, natoms=120)
+    write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
+    deck = header("p p p", "on") + """compute pl all pair/local dist eng force
+compute ids all property/local patom1 patom2
+dump pairs all local 1 pairs.txt c_ids[1] c_ids[2] c_pl[1] c_pl[2] c_pl[3]
+dump_modify pairs format float %.17g
+run 0
+"""
+    run_lammps(deck, tmp_path)
+    rows = _read_local(tmp_path / "pairs.txt")
+    want = ref.evaluate(model_for(VDW, "each"), x, v, types, box)
+    p = want.pairs
+    lookup = {}
+    for k in range(p.i.size):
+        lookup[(p.i[k] + 1, p.j[k] + 1)] = k
+    assert len(rows) == p.i.size // 2, "pair/local must list each pair within the cutoff once"
+    model = model_for(VDW, "each")
+    force_scale = np.max(np.abs(want.central))
+    energies = model.cohesion_energy(p.r, types[p.i], types[p.j])
+    energy_scale = np.max(np.abs(energies))
+    for i, j, dist, eng, force in rows:
+        k = lookup[(int(i), int(j))]
+        assert dist == pytest.approx(p.r[k], rel=1e-13)
+        assert abs(force - want.central[k]) < 1e-10 * force_scale
+        assert abs(eng - energies[k]) < 1e-10 * energy_scale
+
+
+def _read_local(path):
+    lines = path.read_text().splitlines()
+    start = next(k for k, ln in enumerate(lines) if ln.startswith("ITEM: ENTRIES")) + 1
+    n = int(lines[next(k for k, ln in enumerate(lines) if ln.startswith("ITEM: NUMBER OF ENTRIES")) + 1])
+    return [tuple(float(w) for w in ln.split()) for ln in lines[start : start + n]]
