@@ -220,10 +220,11 @@ class Result:
     central: np.ndarray  # per ordered pair: scalar central force (pressure + cohesion) along e
 
 
-def density(model: Model, types, pairs: Pairs, constant_mask=None, constant_rho=None):
+def density(model: Model, types, pairs: Pairs, constant_mask=None, constant_rho=None,
+            atom_masses=None):
     """rho_i = m_i W(0) + sum over ordered pairs (i, j) of m_j W(r_ij)."""
     types = np.asarray(types, dtype=int)
-    m = model.masses[types]
+    m = model.masses[types] if atom_masses is None else np.asarray(atom_masses, dtype=float)
     rho = m * K.kernel(0.0, model.h)
     rho = rho + np.bincount(pairs.i, weights=m[pairs.j] * K.kernel(pairs.r, model.h), minlength=len(types))
     if len(pairs.zero_i):
@@ -234,16 +235,19 @@ def density(model: Model, types, pairs: Pairs, constant_mask=None, constant_rho=
 
 
 def evaluate(model: Model, x, v, types, box=None, periodic=(True, True, True),
-             constant_mask=None, constant_rho=None) -> Result:
-    """Density, pressure, forces, energies and virial of a configuration."""
+             constant_mask=None, constant_rho=None, atom_masses=None) -> Result:
+    """Density, pressure, forces, energies and virial of a configuration.
+
+    ``atom_masses`` (per atom) replaces the per-type masses (LAMMPS rmass).
+    """
     x = np.asarray(x, dtype=float)
     v = np.asarray(v, dtype=float)
     types = np.asarray(types, dtype=int)
     n = len(x)
     pairs = find_pairs(x, model.h, box, periodic)
-    rho = density(model, types, pairs, constant_mask, constant_rho)
+    rho = density(model, types, pairs, constant_mask, constant_rho, atom_masses)
     P = model.eos.pressure(rho)
-    m = model.masses[types]
+    m = model.masses[types] if atom_masses is None else np.asarray(atom_masses, dtype=float)
 
     i, j, r, d = pairs.i, pairs.j, pairs.r, pairs.d
     ti, tj = types[i], types[j]

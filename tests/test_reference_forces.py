@@ -50,17 +50,23 @@ def pair_style_line(model: ref.Model, keywords: bool) -> str:
     return " ".join(words)
 
 
-def build_deck(model, keywords=False, constant_rho=None, newton="on"):
+def build_deck(model, keywords=False, constant_rho=None, newton="on", rmass=False):
     coeffs = "\n".join(
         f"pair_coeff {a} {b} {float(S[a, b])!r} {float(MU[a, b])!r}" for a, b in ((1, 1), (1, 2), (2, 2))
     )
     constant = f" constant wall {constant_rho!r}" if constant_rho is not None else ""
+    # per-atom masses (the rmass code path): m = 1 + 0.5 sin(id)^2
+    rmass_lines = (
+        "\nfix pm all property/atom rmass ghost yes"
+        "\nvariable m atom 1.0+0.5*sin(id)^2"
+        "\nset group all mass v_m"
+    ) if rmass else ""
     return f"""units lj
 atom_style atomic
 boundary p p p
 newton {newton}
 comm_modify vel yes
-read_data config.data
+read_data config.data{rmass_lines}
 group wall type 2
 {pair_style_line(model, keywords)}
 {coeffs}
@@ -69,7 +75,7 @@ fix_modify dens energy no
 thermo_style custom step pe f_dens
 thermo_modify norm no format float %.17g
 run 0
-write_dump all custom dump.txt id type x y z vx vy vz fx fy fz f_dens[1] f_dens[2] modify format float %.17g
+write_dump all custom dump.txt id type mass x y z vx vy vz fx fy fz f_dens[1] f_dens[2] modify format float %.17g
 fix_modify dens energy yes
 run 0
 """
@@ -82,17 +88,26 @@ def max_rel_error(got, want):
     return float(np.max(np.abs(got - want)) / norm)
 
 
-def check_case(tmp_path, model, seed, keywords=False, constant_rho=None, nprocs=1, newton="on"):
+def rmass_of(ids):
+    """Per-atom masses set by the rmass deck lines."""
+    return 1.0 + 0.5 * np.sin(np.asarray(ids, dtype=float)) ** 2
+
+
+def check_case(tmp_path, model, seed, keywords=False, constant_rho=None, nprocs=1, newton="on",
+               rmass=False):
     x, v, types, box = make_config(seed, model.h)
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    run = run_lammps(build_deck(model, keywords, constant_rho, newton), tmp_path, nprocs=nprocs)
+    run = run_lammps(build_deck(model, keywords, constant_rho, newton, rmass), tmp_path, nprocs=nprocs)
     dump = read_dump(tmp_path / "dump.txt")
     assert dump.natoms == len(x)
     np.testing.assert_array_equal(dump["type"], types)
     np.testing.assert_array_equal(dump.vec("x", "y", "z"), x)
 
     mask = types == 2 if constant_rho is not None else None
-    want = ref.evaluate(model, x, v, types, box, constant_mask=mask, constant_rho=constant_rho)
+    m = rmass_of(np.arange(1, len(x) + 1)) if rmass else MASSES[types]
+    np.testing.assert_allclose(dump["mass"], m, rtol=1e-15)
+    want = ref.evaluate(model, x, v, types, box, constant_mask=mask, constant_rho=constant_rho,
+                        atom_masses=m if rmass else None)
     assert want.pairs.i.size > 20 * len(x), "too few pairs for a meaningful comparison"
     # the configuration must really use periodic images (pairs across the boundary)
     crossing = np.any(np.abs(x[want.pairs.i] - x[want.pairs.j] - want.pairs.d) > 1e-12, axis=1)
@@ -101,7 +116,7 @@ def check_case(tmp_path, model, seed, keywords=False, constant_rho=None, nprocs=
     errors = {
         "rho": max_rel_error(dump["f_dens[1]"], want.rho),
         "P": max_rel_error(dump["f_dens[2]"], want.P),
-        "f/m": max_rel_error(dump.vec("fx", "fy", "fz") / MASSES[types][:, None], want.accel),
+        "f/m": max_rel_error(dump.vec("fx", "fy", "fz") / m[:, None], want.accel),
     }
     assert max(errors.values()) < RTOL, errors
 
@@ -140,6 +155,15 @@ def test_constant_wall_density(tmp_path):
 
 def test_two_ranks_newton_off(tmp_path):
     check_case(tmp_path, model_for(LINEAR, "each", h=1.3), seed=15, nprocs=2, newton="off")
+
+
+def test_two_ranks_newton_on(tmp_path):
+    check_case(tmp_path, model_for(VDW, "shared"), seed=17, nprocs=2, newton="on")
+
+
+def test_per_atom_masses(tmp_path):
+    """rmass (fix property/atom rmass) instead of per-type masses."""
+    check_case(tmp_path, model_for(VDW, "each"), seed=18, rmass=True)
 
 
 def test_reference_detects_wrong_cohesion_mode(tmp_path):
