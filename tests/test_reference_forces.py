@@ -94,8 +94,10 @@ def rmass_of(ids):
 
 
 def check_case(tmp_path, model, seed, keywords=False, constant_rho=None, nprocs=1, newton="on",
-               rmass=False):
-    x, v, types, box = make_config(seed, model.h)
+               rmass=False, natoms=400, box_over_h=3.3, coincide=None):
+    x, v, types, box = make_config(seed, model.h, natoms=natoms, box_over_h=box_over_h)
+    if coincide is not None:
+        x[coincide[1]] = x[coincide[0]]
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
     run = run_lammps(build_deck(model, keywords, constant_rho, newton, rmass), tmp_path, nprocs=nprocs)
     dump = read_dump(tmp_path / "dump.txt")
@@ -111,7 +113,7 @@ def check_case(tmp_path, model, seed, keywords=False, constant_rho=None, nprocs=
     assert want.pairs.i.size > 20 * len(x), "too few pairs for a meaningful comparison"
     # the configuration must really use periodic images (pairs across the boundary)
     crossing = np.any(np.abs(x[want.pairs.i] - x[want.pairs.j] - want.pairs.d) > 1e-12, axis=1)
-    assert crossing.sum() > 100
+    assert crossing.sum() > len(x) // 4
 
     errors = {
         "rho": max_rel_error(dump["f_dens[1]"], want.rho),
@@ -164,6 +166,19 @@ def test_two_ranks_newton_on(tmp_path):
 def test_per_atom_masses(tmp_path):
     """rmass (fix property/atom rmass) instead of per-type masses."""
     check_case(tmp_path, model_for(VDW, "each"), seed=18, rmass=True)
+
+
+def test_small_box_multiple_images(tmp_path):
+    """Box of 1.5 h: an atom interacts with two periodic images of the same neighbour."""
+    want = check_case(tmp_path, model_for(VDW, "each"), seed=19, natoms=60, box_over_h=1.5)
+    keys = want.pairs.i * 1000 + want.pairs.j
+    assert np.unique(keys).size < keys.size - 100
+
+
+def test_coincident_atoms(tmp_path):
+    """Two atoms at the same point: both W(0) density terms count, the r = 0 pair force is skipped."""
+    want = check_case(tmp_path, model_for(LINEAR, "each"), seed=20, natoms=200, coincide=(0, 1))
+    assert want.pairs.zero_i.size == 2
 
 
 def test_reference_detects_wrong_cohesion_mode(tmp_path):
