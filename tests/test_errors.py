@@ -1,0 +1,244 @@
+"""Bad input decks: each stops with an ERROR that names the problem.
+
+Every case edits one line of a small working deck (or adds/removes one),
+and must end with exit status != 0, an ``ERROR`` line with the expected
+message, and no crash or hang (60 s timeout).
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from conftest import read_dump, run_lammps
+
+BASE = {
+    "units": "units lj",
+    "style": "atom_style atomic",
+    "comm": "comm_modify vel yes",
+    "lattice": "lattice fcc 39.2",
+    "region": "region box block 0 4 0 4 0 4 units box",
+    "box": "create_box 2 box",
+    "drop": "region drop sphere 2 2 2 1.0 units box",
+    "atoms": "create_atoms 1 region drop",
+    "mass": "mass * 1.0",
+    "pair": "pair_style pfsph 1.0",
+    "coeff": "pair_coeff * * 0.05 0.1",
+    "dens": "fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975",
+    "nve": "fix nve all nve",
+    "dt": "fix dt all pfsph/dt",
+    "run": "run 2",
+}
+
+
+def deck(**changes):
+    """The base deck with lines replaced (a string), removed (None) or a
+    ``(before_key, extra_line)`` insertion under the key ``insert``."""
+    lines = dict(BASE)
+    inserts = changes.pop("insert", [])
+    for key, value in changes.items():
+        assert key in lines, key
+        lines[key] = value
+    out = []
+    for key, value in lines.items():
+        for before, extra in inserts:
+            if before == key:
+                out.append(extra)
+        if value is not None:
+            out.append(value)
+    return "\n".join(out) + "\n"
+
+
+# id -> (deck changes, regular expressions the ERROR message must match)
+CASES = {
+    "missing_pair_coeff_1_2": (
+        dict(coeff="pair_coeff 1 1 0.05 0.1\npair_coeff 2 2 0.05 0.1"),
+        [r"coefficients for types 1 2 are not set", r"does not mix"],
+    ),
+    "pair_coeff_too_few": (dict(coeff="pair_coeff * * 0.05"), [r"exactly 'I J s mu' \(3 arguments"]),
+    "pair_coeff_too_many": (
+        dict(coeff="pair_coeff * * 0.05 0.1 7"),
+        [r"exactly 'I J s mu' \(5 arguments"],
+    ),
+    "negative_s": (dict(coeff="pair_coeff * * -0.05 0.1"), [r"strength s must be >= 0, not -0.05"]),
+    "negative_mu": (dict(coeff="pair_coeff * * 0.05 -1"), [r"viscosity mu must be >= 0, not -1"]),
+    "unknown_pair_keyword": (
+        dict(pair="pair_style pfsph 1.0 C 2.0"),
+        [r"Unknown pair style pfsph keyword 'C'"],
+    ),
+    "pair_keyword_without_value": (
+        dict(pair="pair_style pfsph 1.0 cohesion"),
+        [r"keyword 'cohesion' needs a value"],
+    ),
+    "cohesion_typo": (
+        dict(pair="pair_style pfsph 1.0 cohesion sahred"),
+        [r"cohesion must be 'each' or 'shared', not 'sahred'"],
+    ),
+    "cutoff_zero": (dict(pair="pair_style pfsph 0.0"), [r"cutoff must be > 0, not 0"]),
+    "cutoff_negative": (dict(pair="pair_style pfsph -1.0"), [r"cutoff must be > 0, not -1"]),
+    "h1_exceeds_h2": (
+        dict(pair="pair_style pfsph 1.0 h1 0.9 h2 0.7"),
+        [r"h1 = 0.9 exceeds h2 = 0.7"],
+    ),
+    "h1_outside_unit_interval": (
+        dict(pair="pair_style pfsph 1.0 h1 1.5"),
+        [r"h1 must be in \(0,1\]", r"not 1.5"],
+    ),
+    "missing_density_fix": (dict(dens=None, dt=None), [r"requires fix pfsph/density"]),
+    "no_ghost_velocities": (dict(comm=None), [r"comm_modify vel yes"]),
+    "unknown_eos": (
+        dict(dens="fix dens all pfsph/density eos ideal 1.0"),
+        [r"Unknown fix pfsph/density equation of state 'ideal'"],
+    ),
+    "missing_eos_keyword": (
+        dict(dens="fix dens all pfsph/density vdw 1.6 3.0 0.33 1.0"),
+        [r"expects 'eos vdw \.\.\.' or 'eos linear \.\.\.', not 'vdw'"],
+    ),
+    "vdw_too_few_values": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0"),
+        [r"eos vdw needs kT a b"],
+    ),
+    "vdw_kT_zero": (
+        dict(dens="fix dens all pfsph/density eos vdw 0.0 3.0 0.3333333333"),
+        [r"kT must be > 0, not 0"],
+    ),
+    "vdw_kT_negative": (
+        dict(dens="fix dens all pfsph/density eos vdw -1.6 3.0 0.3333333333"),
+        [r"kT must be > 0, not -1.6"],
+    ),
+    "vdw_b_negative": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 -0.3"),
+        [r"b must be >= 0, not -0.3"],
+    ),
+    "vdw_scale_zero": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 0"),
+        [r"scale must be > 0, not 0"],
+    ),
+    "linear_c_zero": (
+        dict(dens="fix dens all pfsph/density eos linear 0.0 39.2"),
+        [r"eos linear c must be > 0, not 0"],
+    ),
+    "density_unknown_keyword": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 17 smooth 2"),
+        [r"Unknown fix pfsph/density keyword 'smooth'"],
+    ),
+    "constant_group_missing": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333 scale 17 constant nowhere 39.2"),
+        [r"constant: group 'nowhere' does not exist"],
+    ),
+    "constant_density_singular": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 constant all 39.2"),
+        [r"constant density 39.2 is beyond the van der Waals limit scale/b = 3"],
+    ),
+    "density_fix_not_on_all": (
+        dict(
+            dens="fix dens inner pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975",
+            insert=[("dens", "region core sphere 2 2 2 0.5 units box\ngroup inner region core")],
+        ),
+        [r"atoms are outside group inner", r"use group all"],
+    ),
+    "two_density_fixes": (
+        dict(insert=[("nve", "fix dens2 all pfsph/density eos linear 1.0 39.2")]),
+        [r"Only one fix pfsph/density"],
+    ),
+    "density_fix_without_pair": (
+        dict(pair="pair_style zero 1.0", coeff="pair_coeff * *", dt=None),
+        [r"Fix pfsph/density requires pair_style pfsph"],
+    ),
+    "dt_negative_cv": (dict(dt="fix dt all pfsph/dt cv -0.1"), [r"pfsph/dt cv must be a finite number > 0, not -0.1"]),
+    "dt_unknown_keyword": (dict(dt="fix dt all pfsph/dt cfl 0.1"), [r"Unknown fix pfsph/dt keyword 'cfl'"]),
+    "dt_dtmax_zero": (dict(dt="fix dt all pfsph/dt dtmax 0"), [r"pfsph/dt dtmax must be a finite number > 0, not 0"]),
+    "dt_keyword_without_value": (dict(dt="fix dt all pfsph/dt cs"), [r"pfsph/dt keyword 'cs' needs a value"]),
+    "non_numeric_s": (
+        dict(coeff="pair_coeff * * abc 0.1"),
+        [r"Expected floating point parameter instead of 'abc'"],
+    ),
+    "non_numeric_dt_value": (
+        dict(dt="fix dt all pfsph/dt cv abc"),
+        [r"Expected floating point parameter instead of 'abc'"],
+    ),
+    "non_numeric_cutoff": (
+        dict(pair="pair_style pfsph abc"),
+        [r"Expected floating point parameter instead of 'abc'"],
+    ),
+}
+
+
+def _error_line(output: str) -> str:
+    lines = [ln for ln in output.splitlines() if ln.startswith("ERROR")]
+    return lines[0] if lines else ""
+
+
+def _run_bad(text, tmp_path, nprocs=1):
+    run = run_lammps(text, tmp_path, nprocs=nprocs, check=False, timeout=60)
+    assert run.returncode != 0, "LAMMPS accepted a bad deck"
+    message = _error_line(run.output)
+    assert message, f"no ERROR line in the output:\n{run.output[-2000:]}"
+    # an orderly stop, not a crash
+    assert "Segmentation" not in run.output and "signal" not in run.stderr.lower()
+    return message
+
+
+def test_base_deck_runs(tmp_path):
+    run = run_lammps(deck(), tmp_path, timeout=60)
+    assert "ERROR" not in run.output
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_bad_input(case, tmp_path):
+    changes, patterns = CASES[case]
+    message = _run_bad(deck(**dict(changes)), tmp_path)
+    for pattern in patterns:
+        assert re.search(pattern, message), f"{pattern!r} not in {message!r}"
+
+
+SINGULAR_RE = re.compile(
+    r"singular for atom (\d+) at step (\d+): density (\S+) reaches the limit scale/b = (\S+)"
+)
+
+
+def test_singular_vdw_paper_parameters(tmp_path):
+    # the paper's a = 3, b = 1/3, kT = 1.6 without rescaling: the limit
+    # scale/b = 3 lies far below the fluid density ~39; every atom crosses it,
+    # so the lowest atom ID (1) is named
+    text = deck(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 1")
+    message = _run_bad(text, tmp_path)
+    m = SINGULAR_RE.search(message)
+    assert m, message
+    atom, step, rho, limit = int(m[1]), int(m[2]), float(m[3]), float(m[4])
+    assert (atom, step) == (1, 0)
+    assert limit == pytest.approx(3.0, rel=1e-9)
+    assert rho > 3.0
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_singular_vdw_names_lowest_crossing_atom(tmp_path, nprocs):
+    # with scale 10 the limit is 30: only atoms inside the drop cross it.
+    # The message must name the lowest such ID, its density and the step.
+    # the density does not depend on the EOS: take it from a run with a safe scale
+    safe = deck(
+        insert=[("run", "dump d all custom 1 rho.txt id f_dens[1]\ndump_modify d format float %.17g")],
+        run="run 0",
+    )
+    run_lammps(safe, tmp_path / "ref", timeout=60)
+    frame = read_dump(tmp_path / "ref" / "rho.txt")
+    rho = frame["f_dens[1]"]
+    limit = 10.0 / 0.3333333333
+    crossing = frame["id"][rho >= limit]
+    assert 0 < len(crossing) < len(rho), "scale 10 must leave some atoms below the limit"
+    expected = int(crossing.min())
+    assert expected > 1
+
+    text = deck(
+        dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 10.0",
+        insert=[("nve", "reset_timestep 1234")],
+    )
+    message = _run_bad(text, tmp_path / "bad", nprocs=nprocs)
+    m = SINGULAR_RE.search(message)
+    assert m, message
+    assert int(m[1]) == expected
+    assert int(m[2]) == 1234
+    assert float(m[3]) == pytest.approx(rho[frame["id"] == expected][0], rel=1e-12)
+    assert float(m[4]) == pytest.approx(limit, rel=1e-9)
