@@ -1,0 +1,123 @@
+"""Synthetic particle configurations of known geometry, for validating the analyses.
+
+A spherical cap of contact angle ``theta`` is filled with particles at number
+density ``n`` -- a jittered lattice like a relaxed SPH fluid, or uniformly
+random positions -- and put
+on a lattice wall whose top layer lies half a particle spacing below the cap's
+base plane -- the convention of :mod:`pfsph.analysis.contact_angle`.  A shear
+``x -> x + k (z - z_base)`` tilts the cap like a drop on an inclined wall: for
+``theta = 90`` its front (+x) angle is ``90 + atan(k)`` and its rear angle
+``90 - atan(k)``.
+"""
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..scene import FLUID, PAPER_DENSITY, WALL, _fcc_ball, flat_wall, spacing
+
+
+def cap_geometry(theta_deg, volume):
+    """Sphere radius, base radius and height of a cap of given angle and volume.
+
+    Parameters
+    ----------
+    theta_deg : float
+        Contact angle, degrees (0, 180).
+    volume : float
+        Cap volume, h^3.
+
+    Returns
+    -------
+    tuple of float
+        ``(R, base_radius, height)``, h.
+    """
+    th = np.radians(theta_deg)
+    if not (0 < th < np.pi):
+        raise ParameterError(f"contact angle must lie in (0, 180) degrees, got {theta_deg!r}")
+    f = (2 - 3 * np.cos(th) + np.cos(th) ** 3) / 3.0
+    r = (volume / (np.pi * f)) ** (1.0 / 3.0)
+    return float(r), float(r * np.sin(th)), float(r * (1 - np.cos(th)))
+
+
+def spherical_cap(theta_deg, volume, density=PAPER_DENSITY, seed=0, shear=0.0, z_base=None, box_xy=None,
+                  wall_thickness=1.0, placement="jittered", jitter=0.15):
+    """Random particles filling a spherical cap on a flat lattice wall.
+
+    Parameters
+    ----------
+    theta_deg : float
+        Contact angle of the cap, degrees.
+    volume : float
+        Cap volume, h^3.
+    density : float, optional
+        Number density of fluid and wall, 1/h^3.
+    seed : int, optional
+        Seed of the fluid positions.
+    placement : {"jittered", "random"}
+        ``"jittered"``: a randomly rotated fcc lattice at density n with
+        Gaussian jitter ``jitter * n**(-1/3)`` per coordinate, like a relaxed
+        SPH fluid; ``"random"``: uniform (Poisson) positions, the noisiest case.
+    jitter : float, optional
+        Jitter of the lattice positions in units of the spacing.
+    shear : float, optional
+        Shear ``k`` applied to the fluid, ``x -> x + k (z - z_base)``.
+    z_base : float, optional
+        Base plane, h (default: half a spacing above the wall's top layer).
+    box_xy : float, optional
+        Edge of the square periodic box, h (default: cap diameter + 6 h).
+    wall_thickness : float, optional
+        Wall thickness, h.
+
+    Returns
+    -------
+    dict
+        ``positions`` (N, 3), ``types`` (N,), ``box`` (3, 2), ``z_base``,
+        ``center`` (x, y of the cap axis), ``radius``, ``base_radius``, ``height``.
+    """
+    r, rb, hc = cap_geometry(theta_deg, volume)
+    diameter = 2 * (r if theta_deg > 90 else rb)
+    lxy = float(box_xy) if box_xy is not None else diameter + 2 * abs(shear) * hc + 6.0
+    wall = flat_wall(lxy, lxy, thickness=wall_thickness, density=density, lz=hc + 30.0)
+    top = wall.metadata["wall_top"]
+    zb = top + 0.5 * spacing(density) if z_base is None else float(z_base)
+    c = np.array([lxy / 2, lxy / 2, zb - r * np.cos(np.radians(theta_deg))])
+    if placement == "random":
+        count = int(round(density * volume))
+        rng = np.random.default_rng(seed)
+        half = r if theta_deg > 90 else rb
+        chunks, have = [], 0
+        while have < count:
+            trial = rng.random((2 * count, 3)) * [2 * half, 2 * half, hc] + [c[0] - half, c[1] - half, zb]
+            inside = np.einsum("ij,ij->i", trial - c, trial - c) <= r * r
+            chunks.append(trial[inside])
+            have += int(inside.sum())
+        fluid = np.vstack(chunks)[:count]
+    elif placement == "jittered":
+        rng = np.random.default_rng(seed)
+        ball = _fcc_ball(r + 1.0, density)
+        q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        ball = ball @ q.T
+        ball += rng.normal(scale=jitter * spacing(density), size=ball.shape)
+        fluid = ball + c
+        keep = (np.einsum("ij,ij->i", fluid - c, fluid - c) <= r * r) & (fluid[:, 2] >= zb)
+        fluid = fluid[keep]
+    else:
+        raise ParameterError(f"placement must be 'random' or 'jittered', got {placement!r}")
+    fluid[:, 0] += shear * (fluid[:, 2] - zb)
+    lz = max(wall.box[2, 1], fluid[:, 2].max() + 2.0)
+    pos = np.vstack([wall.positions, fluid])
+    types = np.concatenate([np.full(len(wall.positions), WALL), np.full(len(fluid), FLUID)])
+    box = np.array([[0.0, lxy], [0.0, lxy], [0.0, lz]])
+    return {"positions": pos, "types": types, "box": box, "z_base": zb, "center": c[:2],
+            "radius": r, "base_radius": rb, "height": hc}
+
+
+def dump_table(positions, types, velocities=None, extra=None):
+    """Rows ``id type x y z [vx vy vz] [extra...]`` for :func:`pfsph.dumpio.write_dump`."""
+    n = len(types)
+    cols = [np.arange(1, n + 1), np.asarray(types), np.asarray(positions)]
+    if velocities is not None:
+        cols.append(np.asarray(velocities))
+    if extra is not None:
+        cols.append(np.asarray(extra).reshape(n, -1))
+    return np.column_stack(cols)
