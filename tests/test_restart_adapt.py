@@ -1,0 +1,286 @@
+"""fix adapt on pair pfsph, restart files and data files.
+
+* ``fix adapt ... pair pfsph s`` goes through ``Pair::extract`` and
+  ``reinit``: forces and the cohesion energy follow the adapted s.
+* ``write_restart`` / ``read_restart`` (a new lmp process; pair style,
+  settings and coefficients come from the restart file, fixes are given
+  again) continues the trajectory exactly.
+* ``write_data ... pair ij`` / ``read_data`` restores every coefficient.
+
+Note on viscosity and restarts: velocity Verlet evaluates the force of
+step n with the half-step velocity v(n-1/2), but the setup of a new run
+uses the full-step v(n).  The viscous force depends on velocity, so with
+mu > 0 ``run 100; run 100`` differs from ``run 200`` (by ~1e-7 in x after
+100 more steps here), as for any velocity-dependent pair style.  Hence
+the restart is compared with an uninterrupted run at mu = 0, and with the
+same split run (restart at the split) at mu > 0.
+"""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+
+from conftest import read_dump, read_dump_frames, run_lammps
+
+HEAD = """
+units lj
+atom_style atomic
+comm_modify vel yes
+lattice fcc 39.2
+region box block 0 6 0 6 0 6 units box
+create_box 1 box
+region drop sphere 3 3 3 1.3 units box
+create_atoms 1 region drop
+mass * 1.0
+velocity all create 0.01 4928 loop geom
+"""
+
+DENS = "fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975\n"
+
+DUMP = """
+dump d all custom 1 forces.txt id x y z fx fy fz
+dump_modify d sort id format float %.17g
+"""
+
+
+# ---------------------------------------------------------------------------
+# fix adapt
+
+
+def _adapt_run(folder, s, adapt_to=None, steps=0, integrate=False):
+    text = HEAD + f"pair_style pfsph 1.0 cohesion shared\npair_coeff * * {s} 0.1\n" + DENS
+    if adapt_to is not None:
+        text += f"variable ramp equal {adapt_to}\nfix ad all adapt 1 pair pfsph s 1 1 v_ramp\n"
+    if integrate:
+        text += "fix nve all nve\ntimestep 0.005\n"
+    text += "thermo_style custom step pe\nthermo_modify format float %.17g\nthermo 1\n"
+    text += DUMP + f"run {steps}\n"
+    run = run_lammps(text, folder)
+    return run.thermo(), read_dump_frames(folder / "forces.txt")
+
+
+def test_adapt_s_matches_direct_coefficient(tmp_path):
+    t_adapt, f_adapt = _adapt_run(tmp_path / "adapt", 0.05, adapt_to="0.1")
+    t_01, f_01 = _adapt_run(tmp_path / "s01", 0.1)
+    t_005, f_005 = _adapt_run(tmp_path / "s005", 0.05)
+
+    # pe (= cohesion energy) is linear in s at fixed positions
+    pe_adapt, pe_01, pe_005 = t_adapt["PotEng"][0], t_01["PotEng"][0], t_005["PotEng"][0]
+    assert pe_005 < 0.0
+    assert pe_01 == pytest.approx(2.0 * pe_005, rel=1e-12)
+    assert pe_adapt == pytest.approx(pe_01, rel=1e-12)
+
+    f_a, f_1, f_5 = (fr[0].vec("fx", "fy", "fz") for fr in (f_adapt, f_01, f_005))
+    scale = np.abs(f_1).max()
+    assert np.abs(f_a - f_1).max() / scale < 1e-12
+    assert np.abs(f_5 - f_1).max() / scale > 1e-3    # s really matters for the force
+
+
+def test_adapt_s_ramp_every_step(tmp_path):
+    # atoms held fixed (no integrator): pe_n = s_n / s_0 * pe_0 for the ramp
+    # s_n = 0.05 (1 + n/10), so the amplitudes are re-derived every step
+    steps = 10
+    t, frames = _adapt_run(tmp_path, 0.05, adapt_to="0.05*(1+step/10)", steps=steps)
+    n = t["Step"]
+    assert len(n) == steps + 1
+    np.testing.assert_allclose(t["PotEng"], t["PotEng"][0] * (1.0 + n / 10.0), rtol=1e-12)
+    # the force on each atom is affine in s: f(s) = f_pressure + s f_cohesion/s0
+    f = np.array([fr.vec("fx", "fy", "fz") for fr in frames])
+    second_difference = f[2:] - 2.0 * f[1:-1] + f[:-2]
+    assert np.abs(second_difference).max() < 1e-12 * np.abs(f).max()
+    assert np.abs(f[-1] - f[0]).max() > 1e-3 * np.abs(f).max()
+
+
+def test_adapt_unknown_parameter_is_rejected(tmp_path):
+    text = HEAD + "pair_style pfsph 1.0\npair_coeff * * 0.05 0.1\n" + DENS
+    text += "variable ramp equal 0.1\nfix ad all adapt 1 pair pfsph sigma 1 1 v_ramp\nrun 0\n"
+    run = run_lammps(text, tmp_path, check=False, timeout=60)
+    assert run.returncode != 0
+    assert "ERROR" in run.output and "sigma" in run.output
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="bug: fix pfsph/dt caches the largest pair viscosity in init() "
+    "(fix_pfsph_dt.cpp, FixPfsphDt::init), so fix adapt on mu never reaches "
+    "the viscous limit",
+)
+def test_adapt_mu_reaches_viscous_limit(tmp_path):
+    text = HEAD + "pair_style pfsph 1.0\npair_coeff * * 0.05 0.1\n" + DENS
+    text += "variable m equal 0.1+100*step\nfix ad all adapt 1 pair pfsph mu 1 1 v_m\n"
+    text += "fix nve all nve\nfix dt all pfsph/dt\n"
+    text += "compute rmin all reduce min f_dens[1]\n"
+    text += "thermo_style custom step f_dt[5] c_rmin\nthermo_modify format float %.17g\nthermo 1\n"
+    text += "run 3\n"
+    t = run_lammps(text, tmp_path).thermo()
+    mu = 0.1 + 100.0 * t["Step"]
+    expected = t["c_rmin"] / (9.0 * mu)
+    np.testing.assert_allclose(t["f_dt[5]"], expected, rtol=1e-12)
+
+
+# ---------------------------------------------------------------------------
+# restart
+
+
+RESTART_PREP = """
+units lj
+atom_style atomic
+boundary p p f
+lattice fcc 39.2
+region box block 0 8 0 8 0 11
+create_box 2 box
+region wall block INF INF INF INF 0 2.1
+region drop sphere 1.87 1.87 2.3 1.2 units box
+create_atoms 2 region wall
+create_atoms 1 region drop
+mass * 1.0
+velocity all create 0.01 4928 loop geom
+velocity all set 0.3 0.1 -0.3 sum yes
+write_data init.data nocoeff
+"""
+
+# non-default settings everywhere, so that a restart that lost one shows
+RESTART_PAIR = """
+pair_style pfsph 1.0 A 2.5 B -1.2 h1 0.7 h2 0.95 cohesion each
+pair_coeff 1 1 0.05 ${mu}
+pair_coeff 1 2 0.03 ${mu}
+pair_coeff 2 2 0.07 ${mu}
+"""
+
+RESTART_FIXES = """
+group fluid type 1
+fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975
+fix nve fluid nve
+timestep 0.005
+thermo_style custom step pe ke
+thermo_modify format float %.17g
+thermo 50
+"""
+
+FINAL_DUMP = """
+dump d all custom 1 ${out} id xu yu zu vx vy vz fx fy fz
+dump_modify d sort id format float %.17g first yes
+"""
+
+FIRST = (
+    "units lj\natom_style atomic\nboundary p p f\ncomm_modify vel yes\nread_data init.data\n"
+    + RESTART_PAIR
+    + RESTART_FIXES
+    + "run ${n1}\nwrite_restart state.restart\n"
+    + FINAL_DUMP
+    + "run ${n2}\n"
+)
+
+SECOND = (
+    "comm_modify vel yes\nread_restart state.restart\n" + RESTART_FIXES + FINAL_DUMP + "run ${n2}\n"
+)
+
+
+@pytest.fixture(scope="module")
+def restart_data(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("restart_prep")
+    run_lammps(RESTART_PREP, folder)
+    return folder / "init.data"
+
+
+def _restart_case(restart_data, folder, mu):
+    folder.mkdir(parents=True, exist_ok=True)
+    shutil.copy(restart_data, folder / "init.data")
+    common = {"mu": mu}
+    run_lammps(FIRST, folder, vars=dict(common, n1=200, n2=0, out="whole.txt"), name="whole.in")
+    run_lammps(FIRST, folder, vars=dict(common, n1=100, n2=100, out="split.txt"), name="split.in")
+    run_lammps(SECOND, folder, vars=dict(common, n2=100, out="restart.txt"), name="restart.in")
+    return {k: read_dump_frames(folder / f"{k}.txt") for k in ("whole", "split", "restart")}
+
+
+def _max_rel(a, b, cols):
+    va, vb = a.vec(*cols), b.vec(*cols)
+    return np.abs(va - vb).max() / np.abs(va).max()
+
+
+def _assert_same(a, b, rtol):
+    assert a.timestep == b.timestep
+    assert np.array_equal(a["id"], b["id"])
+    for cols in (("xu", "yu", "zu"), ("vx", "vy", "vz"), ("fx", "fy", "fz")):
+        err = _max_rel(a, b, cols)
+        assert err < rtol, f"{cols} differ by {err:.3e} at step {a.timestep}"
+
+
+def test_restart_continues_uninterrupted_run_inviscid(restart_data, tmp_path):
+    d = _restart_case(restart_data, tmp_path, mu=0.0)
+    whole, restart = d["whole"][-1], d["restart"][-1]
+    assert whole.timestep == 200
+    assert d["restart"][0].timestep == 100
+    # the drop moved: a restart that lost velocities or settings would show
+    moved = np.abs(whole.vec("xu", "yu", "zu") - d["restart"][0].vec("xu", "yu", "zu")).max()
+    assert moved > 0.05
+    _assert_same(whole, restart, 1e-12)
+    # first step after read_restart: same forces as the uninterrupted run had
+    _assert_same(d["split"][0], d["restart"][0], 1e-12)
+
+
+def test_restart_with_viscosity_matches_split_run(restart_data, tmp_path):
+    d = _restart_case(restart_data, tmp_path, mu=0.2)
+    assert len(d["split"]) == len(d["restart"]) == 101
+    for a, b in zip(d["split"], d["restart"]):
+        _assert_same(a, b, 1e-12)
+    # and a restart is no exact continuation of one run with mu > 0
+    # (setup uses full-step velocities), but stays close to it
+    diff = _max_rel(d["whole"][-1], d["restart"][-1], ("xu", "yu", "zu"))
+    assert diff < 1e-4
+
+
+# ---------------------------------------------------------------------------
+# write_data / read_data
+
+
+DATA_WRITE = """
+units lj
+atom_style atomic
+boundary p p f
+comm_modify vel yes
+read_data init.data
+""" + RESTART_PAIR + RESTART_FIXES + """
+run 20
+write_data state.data pair ${pairmode}
+""" + DUMP.replace("forces.txt", "ref.txt") + """
+run 0
+"""
+
+DATA_READ = """
+units lj
+atom_style atomic
+boundary p p f
+comm_modify vel yes
+pair_style pfsph 1.0 A 2.5 B -1.2 h1 0.7 h2 0.95 cohesion each
+read_data state.data
+""" + RESTART_FIXES + DUMP.replace("forces.txt", "back.txt") + """
+run 0
+"""
+
+
+def test_write_data_pair_ij_restores_coefficients(restart_data, tmp_path):
+    shutil.copy(restart_data, tmp_path / "init.data")
+    run_lammps(DATA_WRITE, tmp_path, vars={"mu": 0.2, "pairmode": "ij"}, name="write.in")
+    text = (tmp_path / "state.data").read_text()
+    assert "PairIJ Coeffs" in text
+    assert "1 2 0.029999999999999999 0.20000000000000001" in text
+    run_lammps(DATA_READ, tmp_path, name="read.in")
+    ref, back = read_dump(tmp_path / "ref.txt"), read_dump(tmp_path / "back.txt")
+    assert np.array_equal(ref["id"], back["id"])
+    assert np.array_equal(ref.vec("x", "y", "z"), back.vec("x", "y", "z"))
+    assert _max_rel(ref, back, ("fx", "fy", "fz")) < 1e-12
+
+
+def test_write_data_pair_ii_lacks_cross_coefficient(restart_data, tmp_path):
+    # the default 'pair ii' writes only I I: pfsph does not mix, so the
+    # 1 2 coefficients are missing after read_data and init stops
+    shutil.copy(restart_data, tmp_path / "init.data")
+    run_lammps(DATA_WRITE, tmp_path, vars={"mu": 0.2, "pairmode": "ii"}, name="write.in")
+    assert "Pair Coeffs" in (tmp_path / "state.data").read_text()
+    run = run_lammps(DATA_READ, tmp_path, name="read.in", check=False, timeout=60)
+    assert run.returncode != 0
+    assert "coefficients for types 1 2 are not set" in run.output
