@@ -102,7 +102,7 @@ def open_dump(path, columns=(), check_complete=True):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            u = mda.Universe(str(path), format="LAMMPSDUMP", additional_columns=extra or None)
+            u = mda.Universe(str(path), format="LAMMPSDUMP", additional_columns=extra or None, dt=1.0)
     except Exception as exc:
         raise DumpError(f"cannot read dump {str(path)!r}: {type(exc).__name__}: {exc}") from None
     if check_complete:
