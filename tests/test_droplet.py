@@ -1,0 +1,79 @@
+"""A free droplet holds together.
+
+R = 3 h at n = 39.2 (4442 atoms), s = 0.05 with shared cohesion, vdW EOS
+with scale 16.9975, mu = 0.5, adaptive step (fix pfsph/dt), 2000 steps.
+Every dumped frame keeps all atoms within R + 1.5 h of the centre of mass,
+no atom is lost, and the radius of gyration stays within 10 % of its start.
+
+Measured: ~33 s on one core (15 ms/step); 2 ranks were slower on the shared
+test machine, so the test runs serially.  Rg goes 2.325 -> 2.28..2.31
+(within 2 %), dt settles at ~0.056 (acoustic limit).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from conftest import read_dump_frames, run_lammps
+
+H = 1.0
+RADIUS = 3.0 * H
+NSTEPS = 2000
+
+DECK = f"""
+units lj
+atom_style atomic
+comm_modify vel yes
+lattice fcc 39.2
+region box block 0 10 0 10 0 10 units box
+create_box 1 box
+region drop sphere 5 5 5 {RADIUS} units box
+create_atoms 1 region drop
+mass * 1.0
+velocity all create 0.01 4928 loop geom
+pair_style pfsph {H} cohesion shared
+pair_coeff * * 0.05 0.5
+fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975
+fix_modify dens energy yes
+fix nve all nve
+fix dt all pfsph/dt
+compute rg all gyration
+thermo_style custom step atoms dt f_dt[2] ke pe c_rg
+thermo_modify format float %.10g lost error
+thermo 100
+dump d all custom 250 drop.txt id xu yu zu
+dump_modify d sort id
+run {NSTEPS}
+"""
+
+
+def test_free_droplet_holds_together(tmp_path):
+    run = run_lammps(DECK, tmp_path, timeout=300)
+    t = run.thermo()
+    assert t["Step"][-1] == NSTEPS
+    natoms = t["Atoms"][0]
+    assert 4000 < natoms < 5000
+    assert np.all(t["Atoms"] == natoms), "atoms were lost"
+
+    rg0 = t["c_rg"][0]
+    # a uniform sphere has Rg = sqrt(3/5) R
+    assert abs(rg0 - np.sqrt(0.6) * RADIUS) < 0.1 * RADIUS
+    rel = np.abs(t["c_rg"] / rg0 - 1.0)
+    assert rel.max() < 0.10, f"Rg changed by {rel.max():.3f}"
+
+    # the droplet relaxes: kinetic energy decays (viscosity), dt stays finite
+    assert t["KinEng"][-1] < t["KinEng"][0]
+    assert np.all(np.isfinite(t["Dt"])) and np.all(t["Dt"] > 0.0)
+
+    frames = read_dump_frames(tmp_path / "drop.txt")
+    assert len(frames) == NSTEPS // 250 + 1
+    ids0 = frames[0]["id"]
+    for frame in frames:
+        assert np.array_equal(frame["id"], ids0)
+        x = frame.vec("xu", "yu", "zu")
+        com = x.mean(axis=0)
+        dist = np.linalg.norm(x - com, axis=1)
+        assert dist.max() < RADIUS + 1.5 * H, (
+            f"step {frame.timestep}: atom {frame['id'][dist.argmax()]} "
+            f"is {dist.max():.3f} from the centre of mass"
+        )
