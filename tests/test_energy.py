@@ -100,3 +100,28 @@ def test_negative_control_without_eos_energy(runs):
     # of the full energy and above the 1e-4 relative tolerance by far
     assert drift_bad > 100 * drift_good
     assert drift_bad / abs(bad[0]) > 1e-2
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        # separate kernel normalisations for W1, W2 and non-default A, h1
+        ("pair_style pfsph 1.0 cohesion shared", "pair_style pfsph 1.0 cohesion each A 2.5 h1 0.7"),
+        # linear EOS with background pressure: u = c^2 ln rho + (c^2 rho0 - p0)/rho
+        (
+            "eos vdw 1.6 3.0 0.3333333333 scale 16.9975",
+            "eos linear 1.0 39.2 0.1",
+        ),
+    ],
+    ids=["cohesion_each", "eos_linear"],
+)
+def test_total_energy_conserved_variants(change, tmp_path):
+    from conftest import run_lammps
+
+    old, new = change
+    assert old in DECK
+    t = run_lammps(DECK.replace(old, new), tmp_path, vars={"eos_energy": "yes", "dt": DT}).thermo()
+    etot = t["TotEng"]
+    drift = np.abs(etot - etot[0]).max() / abs(etot[0])
+    assert drift < 1e-5, f"etotal drifted by {drift:.3e} (relative)"
+    assert np.ptp(t["KinEng"]) > 100 * np.ptp(etot)
