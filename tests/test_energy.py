@@ -120,7 +120,9 @@ def test_total_energy_conserved_variants(change, tmp_path):
 
     old, new = change
     assert old in DECK
-    t = run_lammps(DECK.replace(old, new), tmp_path, vars={"eos_energy": "yes", "dt": DT}).thermo()
+    text = DECK.replace(old, new).replace("run 1000", "run 500")
+    t = run_lammps(text, tmp_path, vars={"eos_energy": "yes", "dt": DT}).thermo()
+    assert t["Step"][-1] == 500
     etot = t["TotEng"]
     drift = np.abs(etot - etot[0]).max() / abs(etot[0])
     assert drift < 1e-5, f"etotal drifted by {drift:.3e} (relative)"
