@@ -43,6 +43,8 @@ set_target_properties(pfsphplugin PROPERTIES PREFIX "" SUFFIX ".so"
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(pfsphplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammps-package)
 target_compile_definitions(pfsphplugin PRIVATE PFSPH_VERSION="${PROJECT_VERSION}")
+# sqrt without the errno branch (the styles never read errno)
+target_compile_options(pfsphplugin PRIVATE -fno-math-errno)
 
 if(PFSPH_USE_WHEEL)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)

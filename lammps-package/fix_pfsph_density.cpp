@@ -55,7 +55,7 @@ double PfsphEquationOfState::internal_energy(double rho) const
 /* ---------------------------------------------------------------------- */
 
 FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), fields(nullptr), nmax(0), h(0.0), constant_group(-1),
+    Fix(lmp, narg, arg), fields(nullptr), inv_rho(nullptr), p_rho2(nullptr), nmax(0), h(0.0), constant_group(-1),
     constant_groupbit(0), constant_rho(0.0), list(nullptr)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix pfsph/density", error);
@@ -140,6 +140,8 @@ FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
 FixPfsphDensity::~FixPfsphDensity()
 {
   memory->destroy(fields);
+  memory->destroy(inv_rho);
+  memory->destroy(p_rho2);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -148,6 +150,7 @@ int FixPfsphDensity::setmask()
 {
   int mask = 0;
   mask |= PRE_FORCE;
+  mask |= MIN_PRE_FORCE;
   return mask;
 }
 
@@ -162,6 +165,9 @@ void FixPfsphDensity::init()
 
   if (modify->get_fix_by_style("^pfsph/density$").size() > 1)
     error->all(FLERR, "Only one fix pfsph/density may be defined");
+
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Fix pfsph/density does not support run_style respa");
 
   neighbor->add_request(this);
 }
@@ -178,6 +184,13 @@ void FixPfsphDensity::init_list(int, NeighList *ptr)
 void FixPfsphDensity::setup_pre_force(int vflag)
 {
   check_group_coverage();
+  pre_force(vflag);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::min_pre_force(int vflag)
+{
   pre_force(vflag);
 }
 
@@ -225,11 +238,12 @@ void FixPfsphDensity::compute_density()
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  const double hsq = h * h;
   const double w0 = kernel.value(0.0);
 
-  for (int i = 0; i < nlocal; i++) fields[i][0] = (rmass ? rmass[i] : mass[type[i]]) * w0;
-  for (int i = nlocal; i < nall; i++) fields[i][0] = 0.0;
+  // fields is one contiguous block: rho of atom i is rho[2*i]
+  double *const rho = &fields[0][0];
+  for (int i = 0; i < nlocal; i++) rho[2 * i] = (rmass ? rmass[i] : mass[type[i]]) * w0;
+  for (int i = nlocal; i < nall; i++) rho[2 * i] = 0.0;
 
   // half neighbour list: each pair once, ghost sums sent home below
   const int inum = list->inum;
@@ -241,7 +255,7 @@ void FixPfsphDensity::compute_density()
     const int i = ilist[ii];
     const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
     const double mi = rmass ? rmass[i] : mass[type[i]];
-    double rho = 0.0;
+    double rhoi = 0.0;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
@@ -250,12 +264,13 @@ void FixPfsphDensity::compute_density()
       const double dely = ytmp - x[j][1];
       const double delz = ztmp - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= hsq) continue;
+      // no branch on rsq < h^2: the clamped kernel is exactly 0 beyond h, and a
+      // branch on random distances would be mispredicted for a quarter of the pairs
       const double w = kernel.value(sqrt(rsq));
-      rho += (rmass ? rmass[j] : mass[type[j]]) * w;
-      if (newton_pair || j < nlocal) fields[j][0] += mi * w;
+      rhoi += (rmass ? rmass[j] : mass[type[j]]) * w;
+      if (newton_pair || j < nlocal) rho[2 * j] += mi * w;
     }
-    fields[i][0] += rho;
+    rho[2 * i] += rhoi;
   }
   if (newton_pair) comm->reverse_comm(this);
 
@@ -285,6 +300,7 @@ void FixPfsphDensity::compute_pressure()
       bad_rho = rho;
     }
     fields[i][1] = eos.pressure(rho);
+    set_derived(i);
   }
 
   tagint bad_all;
@@ -340,6 +356,7 @@ void FixPfsphDensity::unpack_forward_comm(int n, int first, double *buf)
   for (int i = first; i < last; i++) {
     fields[i][0] = buf[m++];
     fields[i][1] = buf[m++];
+    set_derived(i);
   }
 }
 
@@ -367,7 +384,9 @@ void FixPfsphDensity::grow_fields()
   const int old = nmax;
   nmax = atom->nmax;
   memory->grow(fields, nmax, 2, "pfsph/density:fields");
-  for (int i = old; i < nmax; i++) fields[i][0] = fields[i][1] = 0.0;
+  memory->grow(inv_rho, nmax, "pfsph/density:inv_rho");
+  memory->grow(p_rho2, nmax, "pfsph/density:p_rho2");
+  for (int i = old; i < nmax; i++) fields[i][0] = fields[i][1] = inv_rho[i] = p_rho2[i] = 0.0;
   array_atom = fields;
 }
 
@@ -375,5 +394,5 @@ void FixPfsphDensity::grow_fields()
 
 double FixPfsphDensity::memory_usage()
 {
-  return 2.0 * nmax * sizeof(double);
+  return 4.0 * nmax * sizeof(double);
 }

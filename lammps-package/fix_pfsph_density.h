@@ -45,6 +45,7 @@ class FixPfsphDensity : public Fix {
   void init_list(int, class NeighList *) override;
   void setup_pre_force(int) override;
   void pre_force(int) override;
+  void min_pre_force(int) override;
   double compute_scalar() override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
@@ -54,6 +55,8 @@ class FixPfsphDensity : public Fix {
 
   // per-atom state, local and ghost atoms: fields[i][0] = rho, fields[i][1] = P
   double **fields;
+  // derived per-atom values for the pair loop: 1/rho and P/rho^2
+  double *inv_rho, *p_rho2;
   PfsphEquationOfState eos;
 
   double sound_speed_sq(double rho) const { return eos.sound_speed_sq(rho); }
@@ -67,6 +70,11 @@ class FixPfsphDensity : public Fix {
   class NeighList *list;
 
   void grow_fields();
+  void set_derived(int i)
+  {
+    inv_rho[i] = 1.0 / fields[i][0];
+    p_rho2[i] = fields[i][1] * inv_rho[i] * inv_rho[i];
+  }
   void check_group_coverage();
   void compute_density();
   void compute_pressure();

@@ -34,7 +34,7 @@ static constexpr double UNBOUNDED = std::numeric_limits<double>::infinity();
 
 FixPfsphDt::FixPfsphDt(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), c_velocity(0.25), c_acceleration(0.25), c_viscous(1.0), c_acoustic(0.25),
-    dtmax(0.0), h(0.0), mu_max(0.0), bound_by(0), density(nullptr)
+    dtmax(0.0), h(0.0), mu_max(0.0), bound_by(0), density(nullptr), pfsph_pair(nullptr)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -78,7 +78,7 @@ void FixPfsphDt::init()
   auto pair = dynamic_cast<PairPfsph *>(force->pair_match("pfsph", 1));
   if (!pair) error->all(FLERR, "Fix pfsph/dt requires pair_style pfsph");
   h = pair->support();
-  mu_max = pair->max_viscosity();
+  pfsph_pair = pair;
 
   auto fixes = modify->get_fix_by_style("^pfsph/density$");
   if (fixes.empty()) error->all(FLERR, "Fix pfsph/dt requires fix pfsph/density");
@@ -114,6 +114,9 @@ void FixPfsphDt::choose_timestep()
   const int nlocal = atom->nlocal;
 
   // maxima of |v|^2, |a|^2, c^2 and -rho (for the smallest density)
+  // read every step: fix adapt may change mu during a run
+  mu_max = pfsph_pair->max_viscosity();
+
   double local[4] = {0.0, 0.0, 0.0, -UNBOUNDED};
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;

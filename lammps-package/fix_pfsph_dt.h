@@ -38,6 +38,7 @@ class FixPfsphDt : public Fix {
   double limits[NCRITERIA];
   int bound_by;
   class FixPfsphDensity *density;
+  class PairPfsph *pfsph_pair;
 
   void choose_timestep();
 };

@@ -76,7 +76,9 @@ void PairPfsph::compute(int eflag, int vflag)
   const double *rmass = atom->rmass;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
-  double **const fields = density->fields;
+  const double *const inv_rho = density->inv_rho;
+  const double *const p_rho2 = density->p_rho2;
+  const bool w2_is_w = kernel2.q_per_r == kernel.q_per_r;
   const double cutsq_global = cut_global * cut_global;
   double evdwl = 0.0;
 
@@ -91,8 +93,8 @@ void PairPfsph::compute(int eflag, int vflag)
     const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
     const double vxtmp = v[i][0], vytmp = v[i][1], vztmp = v[i][2];
     const double mi = rmass ? rmass[i] : mass[itype];
-    const double rhoi = fields[i][0];
-    const double pressure_i = fields[i][1] / (rhoi * rhoi);
+    const double inv_rhoi = inv_rho[i];
+    const double pressure_i = p_rho2[i];
     const double *s_i = s[itype];
     const double *mu_i = mu[itype];
     const double *coh1_i = coh1[itype];
@@ -107,24 +109,26 @@ void PairPfsph::compute(int eflag, int vflag)
       const double dely = ytmp - x[j][1];
       const double delz = ztmp - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= cutsq_global || rsq == 0.0) continue;
+      // every neighbour is evaluated: beyond the support h the clamped kernels
+      // are exactly 0, and skipping them would cost a mispredicted branch for a
+      // quarter of the pairs.  Coincident atoms have no direction: skipped.
+      if (rsq == 0.0) continue;
 
       const int jtype = type[j];
       const double r = sqrt(rsq);
       const double rinv = 1.0 / r;
       const double mj = rmass ? rmass[j] : mass[jtype];
-      const double rhoj = fields[j][0];
-      const double pressure_j = fields[j][1] / (rhoj * rhoj);
 
       double w, dwdq;
       PFSPH::kernel_shape_and_dq(kernel.q_per_r * r, w, dwdq);
       const double dwdr = kernel.alpha * kernel.q_per_r * dwdq;
       const double mimj_dwdr = mi * mj * dwdr;
 
-      const double fcohesion = coh1_i[jtype] * PFSPH::kernel_shape(kernel1.q_per_r * r) +
-          coh2_i[jtype] * PFSPH::kernel_shape(kernel2.q_per_r * r);
-      const double fpair = (fcohesion - mimj_dwdr * (pressure_i + pressure_j)) * rinv;
-      const double fvisc = 2.0 * mu_i[jtype] * mimj_dwdr * rinv / (rhoi * rhoj);
+      const double w2 = w2_is_w ? w : PFSPH::kernel_shape(kernel2.q_per_r * r);
+      const double fcohesion =
+          coh1_i[jtype] * PFSPH::kernel_shape(kernel1.q_per_r * r) + coh2_i[jtype] * w2;
+      const double fpair = (fcohesion - mimj_dwdr * (pressure_i + p_rho2[j])) * rinv;
+      const double fvisc = 2.0 * mu_i[jtype] * mimj_dwdr * rinv * inv_rhoi * inv_rho[j];
 
       const double fx = delx * fpair + fvisc * (vxtmp - v[j][0]);
       const double fy = dely * fpair + fvisc * (vytmp - v[j][1]);
@@ -139,7 +143,7 @@ void PairPfsph::compute(int eflag, int vflag)
         f[j][2] -= fz;
       }
 
-      if (evflag) {
+      if (evflag && rsq < cutsq_global) {
         if (eflag) evdwl = s_i[jtype] == 0.0 ? 0.0 : cohesion_energy(itype, jtype, r);
         ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
       }
@@ -337,12 +341,28 @@ double PairPfsph::single(int i, int j, int itype, int jtype, double rsq, double,
 {
   fforce = 0.0;
   if (rsq >= cut_global * cut_global || rsq == 0.0) return 0.0;
+  // the pressure part needs the summed densities of two real (local or ghost)
+  // atoms at distance sqrt(rsq); commands that call single() with made-up
+  // distances (pair_write) would get the densities of unrelated atoms
+  double **fields = density ? density->fields : nullptr;
+  double **x = atom->x;
+  const int nall = atom->nlocal + atom->nghost;
+  bool real_pair = fields && i >= 0 && j >= 0 && i < nall && j < nall;
+  if (real_pair) {
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double dsq = dx * dx + dy * dy + dz * dz;
+    real_pair = fields[i][0] > 0.0 && fields[j][0] > 0.0 && fabs(dsq - rsq) <= 1.0e-10 * rsq;
+  }
+  if (!real_pair)
+    error->one(FLERR,
+               "Pair pfsph single() needs two atoms at the given distance with densities from "
+               "fix pfsph/density; the pair force depends on the neighbours' densities, so "
+               "pair_write is not supported");
   const double r = sqrt(rsq);
   const double *mass = atom->mass;
   const double *rmass = atom->rmass;
   const double mi = rmass ? rmass[i] : mass[itype];
   const double mj = rmass ? rmass[j] : mass[jtype];
-  double **fields = density->fields;
   const double pressure_term =
       fields[i][1] / (fields[i][0] * fields[i][0]) + fields[j][1] / (fields[j][0] * fields[j][0]);
   fforce = (cohesion_force(itype, jtype, r) - mi * mj * kernel.derivative(r) * pressure_term) / r;

@@ -15,6 +15,8 @@
 #ifndef PFSPH_KERNEL_H
 #define PFSPH_KERNEL_H
 
+#include <cmath>
+
 namespace PFSPH {
 
 // 9/(40 pi): normalisation of w(3r/h) over 3-d space, in units of 1/h^3
@@ -44,56 +46,42 @@ inline double pow6(double x)
   return x3 * x3;
 }
 
+// The polynomial pieces are evaluated with clamped arguments, max(k - q, 0),
+// instead of branches on q: neighbour distances are random, so branches
+// would be mispredicted about half of the time in the pair loops.
+inline double clamp_zero(double x)
+{
+  return 0.5 * (x + std::fabs(x));    // exact, and compiles without a branch
+}
+
 // shape function w(q), q = 3 r / h
 inline double kernel_shape(double q)
 {
-  if (q >= 3.0) return 0.0;
-  double w = pow5(3.0 - q);
-  if (q < 2.0) w -= 6.0 * pow5(2.0 - q);
-  if (q < 1.0) w += 15.0 * pow5(1.0 - q);
-  return w;
+  const double t3 = clamp_zero(3.0 - q), t2 = clamp_zero(2.0 - q), t1 = clamp_zero(1.0 - q);
+  return pow5(t3) - 6.0 * pow5(t2) + 15.0 * pow5(t1);
 }
 
 // dw/dq
 inline double kernel_shape_dq(double q)
 {
-  if (q >= 3.0) return 0.0;
-  double dw = -5.0 * pow4(3.0 - q);
-  if (q < 2.0) dw += 30.0 * pow4(2.0 - q);
-  if (q < 1.0) dw -= 75.0 * pow4(1.0 - q);
-  return dw;
+  const double t3 = clamp_zero(3.0 - q), t2 = clamp_zero(2.0 - q), t1 = clamp_zero(1.0 - q);
+  return -5.0 * pow4(t3) + 30.0 * pow4(t2) - 75.0 * pow4(t1);
 }
 
 // w(q) and dw/dq together (shares the powers)
 inline void kernel_shape_and_dq(double q, double &w, double &dw)
 {
-  w = dw = 0.0;
-  if (q >= 3.0) return;
-  double t = 3.0 - q, t4 = pow4(t);
-  w = t4 * t;
-  dw = -5.0 * t4;
-  if (q < 2.0) {
-    t = 2.0 - q;
-    t4 = pow4(t);
-    w -= 6.0 * t4 * t;
-    dw += 30.0 * t4;
-    if (q < 1.0) {
-      t = 1.0 - q;
-      t4 = pow4(t);
-      w += 15.0 * t4 * t;
-      dw -= 75.0 * t4;
-    }
-  }
+  const double t3 = clamp_zero(3.0 - q), t2 = clamp_zero(2.0 - q), t1 = clamp_zero(1.0 - q);
+  const double p3 = pow4(t3), p2 = pow4(t2), p1 = pow4(t1);
+  w = p3 * t3 - 6.0 * p2 * t2 + 15.0 * p1 * t1;
+  dw = -5.0 * p3 + 30.0 * p2 - 75.0 * p1;
 }
 
 // integral of w from q to 3 (the kernel's tail), used for the cohesion energy
 inline double kernel_shape_tail(double q)
 {
-  if (q >= 3.0) return 0.0;
-  double t = pow6(3.0 - q);
-  if (q < 2.0) t -= 6.0 * pow6(2.0 - q);
-  if (q < 1.0) t += 15.0 * pow6(1.0 - q);
-  return t / 6.0;
+  const double t3 = clamp_zero(3.0 - q), t2 = clamp_zero(2.0 - q), t1 = clamp_zero(1.0 - q);
+  return (pow6(t3) - 6.0 * pow6(t2) + 15.0 * pow6(t1)) / 6.0;
 }
 
 // kernel with support h: value, radial derivative, and integral of W from r to h

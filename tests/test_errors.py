@@ -159,6 +159,14 @@ CASES = {
         dict(dt="fix dt all pfsph/dt cv abc"),
         [r"Expected floating point parameter instead of 'abc'"],
     ),
+    "pair_write_unsupported": (
+        dict(run="run 0\npair_write 1 1 5 r 0.1 0.9 table.txt PF"),
+        [r"single\(\) needs two atoms at the given distance", r"pair_write is not supported"],
+    ),
+    "respa_unsupported": (
+        dict(dt=None, run="run_style respa 2 2\nrun 2"),
+        [r"pfsph/density does not support run_style respa"],
+    ),
     "non_numeric_cutoff": (
         dict(pair="pair_style pfsph abc"),
         [r"Expected floating point parameter instead of 'abc'"],

@@ -102,12 +102,6 @@ def test_adapt_unknown_parameter_is_rejected(tmp_path):
     assert "ERROR" in run.output and "sigma" in run.output
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug: fix pfsph/dt caches the largest pair viscosity in init() "
-    "(fix_pfsph_dt.cpp, FixPfsphDt::init), so fix adapt on mu never reaches "
-    "the viscous limit",
-)
 def test_adapt_mu_reaches_viscous_limit(tmp_path):
     text = HEAD + "pair_style pfsph 1.0\npair_coeff * * 0.05 0.1\n" + DENS
     text += "variable m equal 0.1+100*step\nfix ad all adapt 1 pair pfsph mu 1 1 v_m\n"
