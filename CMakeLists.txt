@@ -98,3 +98,8 @@ target_compile_definitions(pfsphplugin PRIVATE PFSPH_LAMMPS_VERSION="${PFSPH_LAM
 message(STATUS "pfsph: plugin built for LAMMPS version '${PFSPH_LAMMPS_VERSION}'")
 
 install(TARGETS pfsphplugin LIBRARY DESTINATION ${PFSPH_INSTALL_DIR})
+
+# pip install: the input decks travel with the Python package (pfsph/inputs)
+if(SKBUILD)
+  install(DIRECTORY inputs/ DESTINATION inputs FILES_MATCHING PATTERN "*.lmp")
+endif()

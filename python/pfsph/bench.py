@@ -16,13 +16,12 @@ from __future__ import annotations
 import argparse
 import json
 import re
-import shutil
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
 from .plugin import lammps_environment
+from .run import lmp_command
 
 NUMBER_DENSITY = 39.2  # particles per h^3, as in the paper
 FCC_ATOMS_PER_CELL = 4
@@ -86,20 +85,6 @@ def build_deck(model: str, cells: int, steps: int) -> str:
         + "thermo 100\n"
         + f"run {steps}\n"
     )
-
-
-def lmp_command(ranks: int) -> list[str]:
-    """`lmp` (and `mpiexec -n ranks` in front of it) of the active environment."""
-    bindir = Path(sys.executable).parent
-    lmp = shutil.which("lmp", path=str(bindir)) or shutil.which("lmp")
-    if lmp is None:
-        raise FileNotFoundError("no 'lmp' executable found: pip install lammps")
-    if ranks == 1:
-        return [lmp]
-    mpiexec = shutil.which("mpiexec", path=str(bindir)) or shutil.which("mpiexec")
-    if mpiexec is None:
-        raise FileNotFoundError("no 'mpiexec' found: pip install mpich")
-    return [mpiexec, "-n", str(ranks), lmp]
 
 
 def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path) -> dict:

@@ -1,0 +1,126 @@
+"""Run LAMMPS input decks with the pfsph plugin, as a subprocess.
+
+One place that knows how to start ``lmp`` (serial or under the wheel's
+``mpiexec``), pass ``-var`` parameters, show progress from the thermo output
+and turn a failed run into an exception that quotes LAMMPS's ``ERROR`` line.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import PfsphError
+from .plugin import lammps_environment
+
+STEP_RE = re.compile(r"^\s*(\d+)\s+[-+0-9.eE]")
+
+
+class LammpsRunError(PfsphError, RuntimeError):
+    """LAMMPS stopped with an error; the message carries its ERROR line."""
+
+
+@dataclass
+class RunResult:
+    """What a finished run left behind."""
+
+    workdir: Path
+    log: Path
+    output: str
+    wall_seconds: float | None
+
+
+def lmp_command(nprocs: int = 1) -> list[str]:
+    """``lmp`` of the active environment, behind ``mpiexec -n nprocs`` when nprocs > 1."""
+    if nprocs < 1:
+        raise ValueError(f"nprocs must be >= 1, not {nprocs}")
+    bindir = str(Path(sys.executable).parent)
+    lmp = shutil.which("lmp", path=bindir) or shutil.which("lmp")
+    if lmp is None:
+        raise FileNotFoundError("no 'lmp' executable found: pip install lammps==2025.7.22.4.0")
+    if nprocs == 1:
+        return [lmp]
+    mpiexec = shutil.which("mpiexec", path=bindir) or shutil.which("mpiexec")
+    if mpiexec is None:
+        raise FileNotFoundError("no 'mpiexec' found: pip install mpich")
+    return [mpiexec, "-n", str(nprocs), lmp]
+
+
+def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress=False,
+             log_name="log.lammps", timeout=None) -> RunResult:
+    """Run ``lmp -in deck`` in ``workdir``.
+
+    Parameters
+    ----------
+    deck : str or Path
+        Input deck file.
+    workdir : str or Path
+        Folder the run writes into (created if missing).
+    variables : dict, optional
+        ``-var NAME VALUE`` pairs.
+    nprocs : int, optional
+        MPI ranks.
+    total_steps : int, optional
+        Steps the deck runs in all, for the progress bar.
+    progress : bool, optional
+        Show a tqdm progress bar driven by the thermo step column.
+    log_name : str, optional
+        LAMMPS log file name inside ``workdir``.
+    timeout : float, optional
+        Seconds before the run is stopped.
+
+    Returns
+    -------
+    RunResult
+
+    Raises
+    ------
+    LammpsRunError
+        If LAMMPS exits non-zero; the message quotes its ERROR line.
+    """
+    deck = Path(deck).resolve()
+    if not deck.is_file():
+        raise FileNotFoundError(f"input deck {str(deck)!r} does not exist")
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    cmd = lmp_command(nprocs) + ["-in", str(deck), "-log", log_name, "-nocite"]
+    for name, value in (variables or {}).items():
+        cmd += ["-var", str(name), str(value)]
+
+    bar = None
+    if progress and total_steps:
+        from tqdm import tqdm
+
+        bar = tqdm(total=int(total_steps), unit="step", desc=deck.stem, leave=True)
+    lines = []
+    proc = subprocess.Popen(cmd, cwd=workdir, env=lammps_environment(), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, bufsize=1)
+    try:
+        for line in proc.stdout:
+            lines.append(line)
+            if bar is not None:
+                m = STEP_RE.match(line)
+                if m and int(m.group(1)) > bar.n:
+                    bar.update(min(int(m.group(1)), bar.total) - bar.n)
+        proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise LammpsRunError(f"LAMMPS run of {deck.name} exceeded {timeout} s") from None
+    finally:
+        if bar is not None:
+            bar.close()
+    output = "".join(lines)
+    if proc.returncode != 0:
+        errors = [ln.strip() for ln in lines if ln.startswith("ERROR")]
+        detail = errors[0] if errors else "".join(lines[-10:])
+        raise LammpsRunError(f"LAMMPS run of {deck.name} failed (exit {proc.returncode}): {detail}")
+    wall = re.search(r"Total wall time: (\d+):(\d+):(\d+)", output)
+    seconds = None
+    if wall:
+        hh, mm, ss = (int(g) for g in wall.groups())
+        seconds = float(3600 * hh + 60 * mm + ss)
+    return RunResult(workdir=workdir, log=workdir / log_name, output=output, wall_seconds=seconds)
