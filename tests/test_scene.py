@@ -147,7 +147,7 @@ def test_relaxation_deck_and_carving(tmp_path):
     data, _ = box.write(tmp_path / "bulk.data")
     deck = scene.relaxation_deck(str(data), "relaxed.data", viscosity=0.5)
     for line in ("pair_style      pfsph 1.0 cohesion shared", "pair_coeff      * * 0.0 0.5",
-                 "fix             dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 17.0",
+                 "fix             dens all pfsph/density eos linear 1.0 39.2", "comm_modify     vel yes",
                  "fix             dt all pfsph/dt", "boundary        p p p"):
         assert line in deck
     drop = scene.carve_droplet(data, 2.0)

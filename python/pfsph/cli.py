@@ -102,7 +102,7 @@ def _cmd_scene_relax(args):
     box = scene.random_box(args.length, density=args.density, seed=args.seed)
     data, meta = box.write(args.out)
     deck = scene.relaxation_deck(str(data), args.relaxed, viscosity=args.viscosity, v_stop=args.v_stop,
-                                 max_steps=args.max_steps)
+                                 max_steps=args.max_steps, density=args.density)
     with open(args.deck, "w", encoding="utf-8") as fh:
         fh.write(deck)
     _emit(args, {"data": str(data), "metadata": str(meta), "deck": args.deck, "counts": box.counts()})

@@ -787,7 +787,7 @@ def random_box(length, density=PAPER_DENSITY, seed=0):
 
 
 def relaxation_deck(data_in, data_out, viscosity=1.0, v_stop=1.0e-4, max_steps=20000, check_every=100,
-                    dt0=1.0e-3, mass=1.0):
+                    dt0=1.0e-3, mass=1.0, density=PAPER_DENSITY):
     """LAMMPS input that relaxes randomly placed fluid the paper's way (section 2).
 
     Cohesion ``s = 0``, ``g = 0``, a periodic box and a high viscosity damp the
@@ -813,6 +813,10 @@ def relaxation_deck(data_in, data_out, viscosity=1.0, v_stop=1.0e-4, max_steps=2
         Initial time step before ``fix pfsph/dt`` adapts it.
     mass : float, optional
         Particle mass, used to turn kinetic energy into speed.
+    density : float, optional
+        Rest density rho0 of the linear EOS used while relaxing (m/h^3).  The
+        van der Waals EOS is not used here: random placement puts local
+        densities beyond its singularity.
 
     Returns
     -------
@@ -829,11 +833,14 @@ atom_style      atomic
 dimension       3
 boundary        p p p
 atom_modify     map array
+comm_modify     vel yes
 read_data       {data_in}
 
 pair_style      pfsph 1.0 cohesion shared
 pair_coeff      * * 0.0 {mu:g}
-fix             dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 17.0
+# linear EOS (c = 1, near the scaled vdW sound speed 0.97 at rho0): a random start
+# has local densities beyond the vdW singularity scale/b = 51 (measured: 57)
+fix             dens all pfsph/density eos linear 1.0 {density:g}
 fix             move all nve
 fix             dt all pfsph/dt
 timestep        {dt0:g}
