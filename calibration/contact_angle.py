@@ -1,0 +1,145 @@
+"""Static contact angles of sessile drops (paper section 3.2, Figs. 3-5): theta0(s_sf).
+
+    .venv/bin/python calibration/contact_angle.py [--only NAME ...] [--list]
+
+For each case of ``CASES``: make the scene with the toolkit's command line
+(``pfsph scene droplet ... --placement lattice``), run ``inputs/sessile_drop.lmp``
+(serial, one core) through its s_sf list, and measure every stage's dump with
+:class:`pfsph.analysis.contact_angle.ContactAngle` (cap fit and the paper's
+four cross-sections) over the second half of the stage.  The drift of the
+cap angle between the first and the last quarter of the stage tells whether it
+was stationary.  Fluid particles below the top wall layer are counted in every
+frame (leaks).  One row per (case, s_sf) goes to ``docs/results/contact_angle.csv``;
+cases already there are skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import INPUTS, RUNS, Timer, append_row, cores, done, load_table  # noqa: E402
+
+TABLE = "contact_angle"
+DOWN = "0.05 0.04 0.03 0.02 0.01 0.005 0.001"
+UP = "0.001 0.005 0.01 0.02 0.03 0.04 0.05"
+
+# name: scene (radius, box, wall thickness), deck variables
+CASES = {
+    "R2-const-t1-down": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN}),
+    "R2-const-t1-up": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP}),
+    "R2-summed-t1-down": ((2.0, 12.0, 1.0), {"wall": "summed", "slist": "0.05 0.03 0.01"}),
+    "R2-const-t2-down": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.05 0.03 0.01"}),
+    "R2-summed-t2-down": ((2.0, 12.0, 2.0), {"wall": "summed", "slist": "0.05 0.03 0.01"}),
+    "R2.5-const-t1-down": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": DOWN}),
+}
+DEFAULTS = {"eq": 300, "ramp": 1500, "hold": 1500, "every": 100, "mu": 1.0}
+
+
+def make_scene(work: Path, radius: float, box: float, thickness: float) -> Path:
+    work.mkdir(parents=True, exist_ok=True)
+    pfsph = Path(sys.executable).with_name("pfsph")
+    cmd = [str(pfsph), "scene", "droplet", "--radius", str(radius), "--wall", "flat", "--box", str(box), str(box),
+           "--lz", str(thickness + 2 * radius + 4), "--wall-thickness", str(thickness), "--gap", "0.5",
+           "--placement", "lattice", "--out", str(work / "sessile.data"), "--json", str(work / "scene.json")]
+    subprocess.run(cmd, check=True)
+    return work / "sessile.data"
+
+
+def analyse_stage(dump: Path) -> dict:
+    from pfsph.analysis.contact_angle import ContactAngle
+    from pfsph.dumpio import open_dump
+
+    u = open_dump(dump)
+    nf = u.trajectory.n_frames
+    fluid = u.select_atoms("type 1")
+    wall = u.select_atoms("type 2")
+    leaks = []
+    for _ in u.trajectory:
+        top = wall.positions[:, 2].max()
+        leaks.append(int(np.count_nonzero(fluid.positions[:, 2] < top)))
+    out = {"frames": nf, "leak_max": max(leaks), "leak_last": leaks[-1]}
+    ca = ContactAngle(u).run(start=nf // 2)
+    r = ca.results
+    out.update(theta_cap=float(np.mean(r.theta_cap)), theta_cap_std=float(np.std(r.theta_cap)),
+               theta_sec=float(np.mean(r.theta_mean)), theta_sec_std=float(np.std(r.theta_sections)),
+               theta_min=float(np.mean(r.theta_min)), theta_max=float(np.mean(r.theta_max)),
+               n_drop=float(np.mean(r.n_drop)))
+    q = max(1, nf // 4)
+    first = ContactAngle(u).run(start=0, stop=q).results.theta_cap
+    out["drift_cap"] = float(np.mean(r.theta_cap[-q:]) - np.mean(first))
+    return out
+
+
+def run_case(name: str) -> None:
+    from pfsph.run import run_deck
+
+    (radius, box, thickness), extra = CASES[name]
+    variables = dict(DEFAULTS)
+    variables.update(extra)
+    work = RUNS / TABLE / name
+    data = make_scene(work, radius, box, thickness)
+    variables["data"] = data.name
+    stages = variables["slist"].split()
+    total = variables["eq"] + variables["ramp"] + variables["hold"] * len(stages)
+    with Timer() as t:
+        try:
+            run = run_deck(INPUTS / "sessile_drop.lmp", work, variables=variables)
+            status = "ok"
+            log = run.output
+        except Exception as exc:
+            status = f"failed: {exc}"
+            log = ""
+    particles = 0
+    with open(data, encoding="ascii") as fh:
+        for line in fh:
+            if line.strip().endswith("atoms"):
+                particles = int(line.split()[0])
+                break
+    g = ""
+    for line in log.splitlines():
+        if line.startswith("sessile drop:"):
+            g = line.split("g = ")[1].split()[0]
+    for order, s in enumerate(stages):
+        row = {"name": f"{name}@{s}", "case": name, "R": radius, "box": box, "wall_thickness": thickness,
+               "wall": variables["wall"], "direction": "down" if stages == sorted(stages, key=float, reverse=True)
+               else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": total,
+               "hold": variables["hold"], "mu": variables["mu"], "wall_s_case": t.seconds, "cores": cores()}
+        dump = work / f"sessile.s{s}.dump"
+        if status != "ok" and not dump.is_file():
+            row["status"] = status
+        else:
+            try:
+                row.update(analyse_stage(dump))
+                row["status"] = status
+            except Exception as exc:  # failure of the measurement is a result (e.g. drop spread off)
+                row["status"] = f"analysis failed: {type(exc).__name__}: {exc}"
+        append_row(TABLE, row)
+        print(row["name"], {k: row.get(k) for k in ("theta_cap", "theta_sec", "drift_cap", "leak_max", "status")},
+              flush=True)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--only", nargs="*", help="case names to run (default: all)")
+    p.add_argument("--list", action="store_true")
+    args = p.parse_args(argv)
+    have = {row["case"] for row in load_table(TABLE)}
+    if args.list:
+        for k, v in CASES.items():
+            print(k, v, "done" if k in have else "")
+        return 0
+    for name in args.only or CASES:
+        if name in have or done(TABLE, name):
+            continue
+        run_case(name)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

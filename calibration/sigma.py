@@ -1,0 +1,169 @@
+"""Surface tension of free drops (paper section 3.1, Fig. 2): sigma vs R, r_v, start, cohesion.
+
+    .venv/bin/python calibration/sigma.py [--only NAME ...] [--list]
+
+Runs ``inputs/surface_tension.lmp`` for each case of ``CASES`` (serial, one
+core), measures the virial pressure of eq. 25 inside r_v = R - h and
+r_v = R - 1.5 h over the second half of the run, sigma = R dP / 2, the radial
+number-density profile n(r) of the last frames and whether the drop held
+together, and appends one row per case to ``docs/results/sigma.csv`` (and the
+profile to ``docs/results/sigma_profiles.csv``).  Cases already in the table
+are skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import DENSITY, INPUTS, RESULTS, RUNS, SCALE, Timer, append_row, cores, done  # noqa: E402
+
+TABLE = "sigma"
+
+# name: (R, cohesion, s_ff, start, steps)
+CASES = {
+    "R2.0-shared-lattice": (2.0, "shared", 0.05, "lattice", 3000),
+    "R2.5-shared-lattice": (2.5, "shared", 0.05, "lattice", 3000),
+    "R3.0-shared-lattice": (3.0, "shared", 0.05, "lattice", 3000),
+    "R3.5-shared-lattice": (3.5, "shared", 0.05, "lattice", 3000),
+    "R4.0-shared-lattice": (4.0, "shared", 0.05, "lattice", 3000),
+    "R2.5-shared-random": (2.5, "shared", 0.05, "random", 3000),
+    "R3.0-shared-random": (3.0, "shared", 0.05, "random", 3000),
+    "R2.5-each-lattice": (2.5, "each", 0.05, "lattice", 3000),
+    "R3.0-shared-lattice-s0.035": (3.0, "shared", 0.035, "lattice", 3000),
+    "R3.0-shared-lattice-s0.04": (3.0, "shared", 0.04, "lattice", 3000),
+}
+
+
+def relaxed_drop(workdir: Path, radius: float, seed: int = 1) -> Path:
+    """The paper's start: random periodic fluid relaxed with s = 0 and high mu, a sphere cut out."""
+    from pfsph import scene
+    from pfsph.run import run_deck
+
+    workdir.mkdir(parents=True, exist_ok=True)
+    length = float(np.ceil(2 * radius + 1.0))
+    box = scene.random_box(length, density=DENSITY, seed=seed)
+    box.write(workdir / "random.data")
+    deck = scene.relaxation_deck("random.data", "relaxed.data", viscosity=1.0, v_stop=2e-3, max_steps=3000)
+    (workdir / "in.relax").write_text(deck)
+    run_deck(workdir / "in.relax", workdir, log_name="log.relax")
+    drop = scene.carve_droplet(workdir / "relaxed.data", radius)
+    path, _ = drop.write(workdir / "drop.data")
+    return path
+
+
+def radial_profile(pos, center, rmax, dr=0.1):
+    d = np.linalg.norm(pos - center, axis=1)
+    edges = np.arange(0.0, rmax + dr, dr)
+    counts, _ = np.histogram(d, bins=edges)
+    vol = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3)
+    return 0.5 * (edges[1:] + edges[:-1]), counts / vol
+
+
+def analyse(dump: Path, radius: float) -> dict:
+    from pfsph.analysis import drop as dropmod
+    from pfsph.analysis.surface_tension import SurfaceTension
+    from pfsph.dumpio import STRESS_COLUMNS, open_dump
+
+    u = open_dump(dump, columns=STRESS_COLUMNS)
+    nf = u.trajectory.n_frames
+    start = nf // 2
+    out = {"frames": nf - start}
+    for label, h in (("", 1.0), ("_rv15", 1.5)):
+        st = SurfaceTension(u, h=h).run(start=start)
+        r = st.results
+        out["radius" + label] = float(np.mean(r.radius))
+        out["dP" + label] = float(np.mean(r.pressure))
+        out["dP_std" + label] = float(np.std(r.pressure))
+        out["sigma" + label] = float(np.mean(r.sigma))
+        out["sigma_std" + label] = float(np.std(r.sigma))
+        out["p_eos" + label] = float(np.nanmean(r.eos_pressure))
+    # drop integrity and radial profile over the last half
+    fluid = u.select_atoms("type 1")
+    profiles, largest = [], []
+    for ts in u.trajectory[start:]:
+        lengths = ts.dimensions[:3].astype(float)
+        pos = fluid.positions.astype(float)
+        lab = dropmod.clusters(pos, lengths, 0.6)
+        largest.append(np.mean(lab == 0))
+        pts = pos[lab == 0]
+        c = dropmod.periodic_center(pts, lengths)
+        whole = dropmod.make_whole(pts, lengths, c)
+        rc, n = radial_profile(whole, whole.mean(axis=0), radius + 1.0)
+        profiles.append(n)
+    prof = np.mean(profiles, axis=0)
+    inner = rc < max(radius - 1.0, 0.6)
+    shell = (rc > radius - 1.0) & (rc < radius + 0.5)
+    out["largest_cluster_fraction"] = float(np.min(largest))
+    out["n_interior"] = float(np.mean(prof[inner]))
+    out["n_shell_peak"] = float(np.max(prof[shell])) if np.any(shell) else float("nan")
+    out["r_shell_peak"] = float(rc[shell][np.argmax(prof[shell])]) if np.any(shell) else float("nan")
+    return out, rc, prof
+
+
+def run_case(name: str) -> None:
+    from pfsph.run import run_deck
+
+    radius, cohesion, s, start, steps = CASES[name]
+    work = RUNS / TABLE / name
+    data = "drop.data"
+    if start == "random":
+        data = str(relaxed_drop(work / "relax", radius).relative_to(work))
+    every = max(steps // 20, 1)
+    variables = {"R": radius, "s": s, "cohesion": cohesion, "steps": steps, "every": every,
+                 "scale": SCALE, "dump": "drop.dump", "data": data, "start": "data" if start == "random" else "lattice", "mu": 1.0}
+    row = {"name": name, "R_set": radius, "cohesion": cohesion, "s_ff": s, "start": start, "steps": steps,
+           "cores": cores()}
+    with Timer() as t:
+        try:
+            run_deck(INPUTS / "surface_tension.lmp", work, variables=variables)
+            status = "ok"
+        except Exception as exc:  # a failed run is a result
+            status = f"failed: {exc}"
+    row["wall_s"] = t.seconds
+    if status == "ok":
+        try:
+            res, rc, prof = analyse(work / "drop.dump", radius)
+            row.update(res)
+            if res["largest_cluster_fraction"] < 0.95:
+                status = f"drop broke up (largest cluster {res['largest_cluster_fraction']:.2f} of the fluid)"
+            with open(RESULTS / "sigma_profiles.csv", "a", newline="", encoding="utf-8") as fh:
+                w = csv.writer(fh)
+                for r_, n_ in zip(rc, prof):
+                    w.writerow([name, f"{r_:.3f}", f"{n_:.4f}"])
+        except Exception as exc:
+            status = f"analysis failed: {exc}"
+    from pfsph.dumpio import open_dump
+
+    try:
+        row["particles"] = open_dump(work / "drop.dump").atoms.n_atoms
+    except Exception:
+        row["particles"] = ""
+    row["status"] = status
+    append_row(TABLE, row)
+    print(name, {k: row[k] for k in row if k in ("sigma", "sigma_rv15", "dP", "wall_s", "status")}, flush=True)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--only", nargs="*", help="case names to run (default: all)")
+    p.add_argument("--list", action="store_true")
+    args = p.parse_args(argv)
+    if args.list:
+        for k, v in CASES.items():
+            print(k, v, "done" if done(TABLE, k) else "")
+        return 0
+    for name in args.only or CASES:
+        if done(TABLE, name):
+            continue
+        run_case(name)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
