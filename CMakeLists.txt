@@ -18,6 +18,10 @@ endif()
 option(PFSPH_USE_WHEEL "Build against the LAMMPS PyPI wheel (else find_package(LAMMPS))" ON)
 set(LAMMPS_WHEEL_DIR "" CACHE PATH "Folder of the lammps Python package of the wheel")
 set(PFSPH_INSTALL_DIR "lib" CACHE STRING "Install folder of pfsphplugin.so")
+# The plugin is compiled where it is installed (pip builds it from source), so by
+# default it uses every instruction the build machine has.  Switch off for a
+# cluster whose login node differs from its compute nodes.
+option(PFSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 
 set(PFSPH_SOURCES
   lammps-package/pair_pfsph.cpp
@@ -25,17 +29,22 @@ set(PFSPH_SOURCES
   lammps-package/fix_pfsph_dt.cpp
   lammps-package/pfsph_plugin.cpp)
 
-# "2025.7.22.4" -> "22 Jul 2025", the form of LAMMPS's own version string
-function(pfsph_lammps_version_string numeric outvar)
-  string(REGEX MATCH "^([0-9]+)\\.([0-9]+)\\.([0-9]+)" _ok "${numeric}")
-  if(NOT _ok)
+# LAMMPS's CMake package version, "2025.7.22.4" (2023 and later) or "20210929"
+# (older releases), -> "22 Jul 2025", the form of LAMMPS's own version string,
+# and 20250722 (PFSPH_LAMMPS_VERSION_NUMBER, read by pfsph_lammps_compat.h)
+function(pfsph_lammps_version numeric outvar outnumber)
+  if(numeric MATCHES "^([0-9][0-9][0-9][0-9])\\.([0-9]+)\\.([0-9]+)")
+  elseif(numeric MATCHES "^([0-9][0-9][0-9][0-9])([0-9][0-9])([0-9][0-9])$")
+  else()
     message(FATAL_ERROR "pfsph: cannot read LAMMPS version from '${numeric}'")
   endif()
   set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
   math(EXPR _m "${CMAKE_MATCH_2} - 1")
   list(GET _months ${_m} _month)
   math(EXPR _day "${CMAKE_MATCH_3}")
+  math(EXPR _number "${CMAKE_MATCH_1} * 10000 + (${_m} + 1) * 100 + ${_day}")
   set(${outvar} "${_day} ${_month} ${CMAKE_MATCH_1}" PARENT_SCOPE)
+  set(${outnumber} "${_number}" PARENT_SCOPE)
 endfunction()
 
 add_library(pfsphplugin MODULE ${PFSPH_SOURCES})
@@ -45,6 +54,13 @@ target_include_directories(pfsphplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammp
 target_compile_definitions(pfsphplugin PRIVATE PFSPH_VERSION="${PROJECT_VERSION}")
 # sqrt without the errno branch (the styles never read errno)
 target_compile_options(pfsphplugin PRIVATE -fno-math-errno)
+if(PFSPH_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=native" PFSPH_HAVE_MARCH_NATIVE)
+  if(PFSPH_HAVE_MARCH_NATIVE)
+    target_compile_options(pfsphplugin PRIVATE -march=native)
+  endif()
+endif()
 
 if(PFSPH_USE_WHEEL)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -93,9 +109,10 @@ else()
   message(STATUS "pfsph: installed LAMMPS ${LAMMPS_LIBRARY} (version ${_lmp_numeric})")
 endif()
 
-pfsph_lammps_version_string("${_lmp_numeric}" PFSPH_LAMMPS_VERSION)
-target_compile_definitions(pfsphplugin PRIVATE PFSPH_LAMMPS_VERSION="${PFSPH_LAMMPS_VERSION}")
-message(STATUS "pfsph: plugin built for LAMMPS version '${PFSPH_LAMMPS_VERSION}'")
+pfsph_lammps_version("${_lmp_numeric}" PFSPH_LAMMPS_VERSION PFSPH_LAMMPS_VERSION_NUMBER)
+target_compile_definitions(pfsphplugin PRIVATE PFSPH_LAMMPS_VERSION="${PFSPH_LAMMPS_VERSION}"
+  PFSPH_LAMMPS_VERSION_NUMBER=${PFSPH_LAMMPS_VERSION_NUMBER})
+message(STATUS "pfsph: plugin built for LAMMPS version '${PFSPH_LAMMPS_VERSION}' (${PFSPH_LAMMPS_VERSION_NUMBER})")
 
 install(TARGETS pfsphplugin LIBRARY DESTINATION ${PFSPH_INSTALL_DIR})
 
