@@ -8,6 +8,7 @@
 #include "fix_pfsph_density.h"
 
 #include "pair_pfsph.h"
+#include "pfsph_lammps_compat.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -56,9 +57,9 @@ double PfsphEquationOfState::internal_energy(double rho) const
 
 FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), fields(nullptr), inv_rho(nullptr), p_rho2(nullptr), nmax(0), h(0.0), constant_group(-1),
-    constant_groupbit(0), constant_rho(0.0), list(nullptr)
+    constant_groupbit(0), constant_rho(0.0), list(nullptr), list_owner(nullptr)
 {
-  if (narg < 5) utils::missing_cmd_args(FLERR, "fix pfsph/density", error);
+  if (narg < 5) PFSPH::missing_args(FLERR, "fix pfsph/density", error);
   if (strcmp(arg[3], "eos") != 0)
     error->all(FLERR, "Fix pfsph/density expects 'eos vdw ...' or 'eos linear ...', not '{}'",
                arg[3]);
@@ -163,13 +164,20 @@ void FixPfsphDensity::init()
   h = pair->support();
   kernel = PFSPH::Kernel(h, PFSPH::kernel_alpha(h));
 
-  if (modify->get_fix_by_style("^pfsph/density$").size() > 1)
+  if (PFSPH::fixes_of_style(modify, "pfsph/density").size() > 1)
     error->all(FLERR, "Only one fix pfsph/density may be defined");
 
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix pfsph/density does not support run_style respa");
 
+#if PFSPH_LEGACY_LAMMPS_API
+  // a fix's own request needs neigh_request.h, which installed LAMMPS trees
+  // of these versions lack: use the half list of pair pfsph (same cutoff,
+  // same newton setting: the list LAMMPS would otherwise copy for this fix)
+  list_owner = pair;
+#else
   neighbor->add_request(this);
+#endif
 }
 
 /* ---------------------------------------------------------------------- */
@@ -201,7 +209,7 @@ void FixPfsphDensity::pre_force(int)
   if (atom->nmax > nmax) grow_fields();
   compute_density();
   compute_pressure();
-  comm->forward_comm(this);
+  PFSPH::forward_comm(comm, this);
 }
 
 /* ----------------------------------------------------------------------
@@ -246,6 +254,9 @@ void FixPfsphDensity::compute_density()
   for (int i = nlocal; i < nall; i++) rho[2 * i] = 0.0;
 
   // half neighbour list: each pair once, ghost sums sent home below
+#if PFSPH_LEGACY_LAMMPS_API
+  list = list_owner->list;
+#endif
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
@@ -272,7 +283,7 @@ void FixPfsphDensity::compute_density()
     }
     rho[2 * i] += rhoi;
   }
-  if (newton_pair) comm->reverse_comm(this);
+  if (newton_pair) PFSPH::reverse_comm(comm, this);
 
   if (constant_groupbit) {
     const int *mask = atom->mask;

@@ -68,6 +68,7 @@ class FixPfsphDensity : public Fix {
   int constant_group, constant_groupbit;
   double constant_rho;
   class NeighList *list;
+  class PairPfsph *list_owner;    // pair whose list is used (LAMMPS before 2 Aug 2023)
 
   void grow_fields();
   void set_derived(int i)

@@ -13,6 +13,7 @@
 
 #include "fix_pfsph_density.h"
 #include "pair_pfsph.h"
+#include "pfsph_lammps_compat.h"
 
 #include "atom.h"
 #include "error.h"
@@ -80,7 +81,7 @@ void FixPfsphDt::init()
   h = pair->support();
   pfsph_pair = pair;
 
-  auto fixes = modify->get_fix_by_style("^pfsph/density$");
+  auto fixes = PFSPH::fixes_of_style(modify, "pfsph/density");
   if (fixes.empty()) error->all(FLERR, "Fix pfsph/dt requires fix pfsph/density");
   density = dynamic_cast<FixPfsphDensity *>(fixes.front());
 
@@ -163,8 +164,11 @@ void FixPfsphDt::choose_timestep()
   update->dt = dt;
   update->dt_default = 0;
   if (force->pair) force->pair->reset_dt();
-  for (auto &ifix : modify->get_fix_list()) ifix->reset_dt();
+  for (int i = 0; i < modify->nfix; i++) modify->fix[i]->reset_dt();
+#if !PFSPH_LEGACY_LAMMPS_API
+  // time-based output (dump/thermo every/time) exists from these versions on
   output->reset_dt();
+#endif
 }
 
 /* ---------------------------------------------------------------------- */

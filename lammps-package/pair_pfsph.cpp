@@ -14,6 +14,7 @@
 #include "pair_pfsph.h"
 
 #include "fix_pfsph_density.h"
+#include "pfsph_lammps_compat.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -194,7 +195,7 @@ void PairPfsph::allocate()
 
 void PairPfsph::settings(int narg, char **arg)
 {
-  if (narg < 1) utils::missing_cmd_args(FLERR, "pair_style pfsph", error);
+  if (narg < 1) PFSPH::missing_args(FLERR, "pair_style pfsph", error);
   cut_global = utils::numeric(FLERR, arg[0], false, lmp);
   if (cut_global <= 0.0) error->all(FLERR, "Pair style pfsph cutoff must be > 0, not {}", cut_global);
 
@@ -294,13 +295,17 @@ void PairPfsph::init_style()
   if (!comm->ghost_velocity)
     error->all(FLERR, "Pair style pfsph needs ghost velocities for viscosity: use 'comm_modify vel yes'");
 
-  auto fixes = modify->get_fix_by_style("^pfsph/density$");
+  auto fixes = PFSPH::fixes_of_style(modify, "pfsph/density");
   if (fixes.empty())
     error->all(FLERR,
                "Pair style pfsph requires fix pfsph/density (it supplies density and pressure)");
   density = dynamic_cast<FixPfsphDensity *>(fixes.front());
 
+#if PFSPH_LEGACY_LAMMPS_API
+  neighbor->request(this, instance_me);
+#else
   neighbor->add_request(this);
+#endif
 }
 
 /* ----------------------------------------------------------------------
