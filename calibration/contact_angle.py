@@ -38,7 +38,7 @@ CASES = {
     "R2-summed-t2-down": ((2.0, 12.0, 2.0), {"wall": "summed", "slist": "0.05 0.03 0.01"}),
     "R2.5-const-t1-down": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": DOWN}),
 }
-DEFAULTS = {"eq": 300, "ramp": 1500, "hold": 1500, "every": 100, "mu": 1.0}
+DEFAULTS = {"eq": 300, "ramp": 1500, "settle": 1500, "hold": 1500, "every": 100, "mu": 1.0}
 
 
 def make_scene(work: Path, radius: float, box: float, thickness: float) -> Path:
@@ -86,7 +86,7 @@ def run_case(name: str) -> None:
     data = make_scene(work, radius, box, thickness)
     variables["data"] = data.name
     stages = variables["slist"].split()
-    total = variables["eq"] + variables["ramp"] + variables["hold"] * len(stages)
+    total = variables.get("settle", 0) + variables["eq"] + variables["ramp"] + variables["hold"] * len(stages)
     with Timer() as t:
         try:
             run = run_deck(INPUTS / "sessile_drop.lmp", work, variables=variables)
