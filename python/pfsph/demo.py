@@ -1,11 +1,19 @@
-"""The newcomer's demo: a free drop relaxing under its own surface tension.
+"""The newcomer's demo: a sessile drop on a flat wall and its static contact angle.
 
-    python -m pfsph.demo [--radius 2.5] [--steps 3000] [--np 1] [--out demo-output]
+    python -m pfsph.demo [--s-sf 0.03] [--radius 2] [--wall constant] [--np 1] [--out demo-output]
+    python -m pfsph.demo --free-drop [--radius 2.5] [--steps 3000]
 
-Runs ``inputs/surface_tension.lmp`` (the paper's section 3.1 set-up: a drop in
-zero gravity, s_ff = 0.05), then measures from its dumps the drop radius, the
-Laplace pressure (virial pressure of eq. 25 inside r_v = R - h) and the
-Young-Laplace surface tension sigma = R dP / 2, and draws the drop.
+Default: the paper's section 3.2 protocol at low resolution (``inputs/sessile_drop.lmp``):
+a drop of R = 2 h (about 1300 particles) is made by ``pfsph.scene`` just above a
+1 h thick wall, equilibrated without gravity, brought down by ramping gravity
+(Bo = 1) and the fluid-solid strength s_sf together, and held at s_sf.  The
+contact angle is measured with both methods of ``pfsph.analysis.contact_angle``
+(spherical-cap fit and the paper's four cross-sections) and printed beside the
+paper's value and the model's calibrated surface tension (docs/calibration.md);
+a side view with the fitted cap is written to ``contact_angle.png``.
+
+``--free-drop``: the free drop of section 3.1 (``inputs/surface_tension.lmp``),
+its radius, Laplace pressure and sigma = R dP / 2.
 """
 
 from __future__ import annotations
@@ -69,8 +77,8 @@ def draw(dump: Path, out: Path) -> Path:
     return out
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pfsph.demo", description=__doc__.split("\n\n")[0])
+def free_drop_main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m pfsph.demo --free-drop", description="free drop relaxing under surface tension")
     parser.add_argument("--radius", type=float, default=2.5, help="drop radius in h (default 2.5)")
     parser.add_argument("--steps", type=int, default=3000, help="time steps (default 3000)")
     parser.add_argument("--s", type=float, default=0.05, help="fluid-fluid strength s_ff (default 0.05)")
@@ -103,6 +111,109 @@ def main(argv=None) -> int:
           f"  (paper: {PAPER_SIGMA} at s_ff = 0.05)")
     print(f"  run time                 {wall:.1f} s")
     print(f"  picture                  {picture}")
+    return 0
+
+
+
+#: Paper's static contact angles (section 3.2, Fig. 5) for s_sf = 0.01 ... 0.05, degrees.
+PAPER_THETA = {0.01: 110.0, 0.02: 80.0, 0.03: 60.0, 0.04: 40.0, 0.05: 25.0}
+
+#: This model's calibration (docs/calibration.md, docs/results/): s_ff = 0.05, cohesion shared,
+#: vdW scale 16.9975, constant wall density 39.2, R = 2 h, Bo = 1.
+CALIBRATED_SIGMA = 0.32
+DEFAULT_S_SF = 0.04
+
+
+def sessile_steps(args) -> dict:
+    return {"eq": 300, "ramp": args.ramp, "settle": args.hold, "hold": args.hold, "every": 100}
+
+
+def measure_sessile(dump: Path, picture: Path) -> dict:
+    """Both contact-angle methods over the second half of the stage; picture of the last frame."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .analysis import drop as dropmod
+    from .analysis.contact_angle import ContactAngle, measure_contact_angle
+    from .dumpio import open_dump
+    from .figures import plot_contact_angle_fit
+
+    universe = open_dump(dump)
+    nframes = universe.trajectory.n_frames
+    res = ContactAngle(universe).run(start=nframes // 2).results
+    universe.trajectory[-1]
+    fluid = universe.select_atoms("type 1").positions.astype(float)
+    wall = universe.select_atoms("type 2").positions.astype(float)
+    lengths = universe.trajectory.ts.dimensions[:3].astype(float)
+    last = measure_contact_angle(fluid, wall, lengths)
+    mask = dropmod.select_drop(fluid, lengths, dropmod.wall_top(wall))
+    pts = fluid[mask]
+    pts = dropmod.make_whole(pts, lengths, dropmod.periodic_center(pts, lengths))
+    fig = plot_contact_angle_fit(pts, last["base"], last)
+    fig.axes[0].set_title("sessile drop, last frame: cap fit (black), section tangents (red)")
+    fig.savefig(picture, dpi=120)
+    leaked = int(np.count_nonzero(fluid[:, 2] < dropmod.wall_top(wall)))
+    return {"frames": int(nframes - nframes // 2),
+            "theta_cap": float(np.mean(res.theta_cap)), "theta_cap_std": float(np.std(res.theta_cap)),
+            "theta_sections": float(np.mean(res.theta_mean)),
+            "theta_sections_std": float(np.std(res.theta_sections)), "leaked": leaked}
+
+
+def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--free-drop" in argv:
+        argv.remove("--free-drop")
+        return free_drop_main(argv)
+    parser = argparse.ArgumentParser(prog="python -m pfsph.demo", description=__doc__.split("\n\n")[0],
+                                     epilog="--free-drop runs the free-drop demo of section 3.1 instead")
+    parser.add_argument("--s-sf", type=float, default=DEFAULT_S_SF,
+                        help=f"fluid-solid strength s_sf (default {DEFAULT_S_SF}: about 60 deg, docs/calibration.md)")
+    parser.add_argument("--radius", type=float, default=2.0, help="drop radius in h (default 2)")
+    parser.add_argument("--wall", choices=["constant", "summed"], default="constant",
+                        help="wall density: constant 39.2 (default, calibrated) or summed (paper's literal)")
+    parser.add_argument("--ramp", type=int, default=1500, help="steps of the gravity and s_sf ramp (1500)")
+    parser.add_argument("--hold", type=int, default=1500, help="steps to settle and steps measured (1500 each)")
+    parser.add_argument("--np", dest="nprocs", type=int, default=1, help="MPI ranks (default 1)")
+    parser.add_argument("--out", type=Path, default=Path("demo-output"), help="output folder")
+    args = parser.parse_args(argv)
+    if not 0.0 <= args.s_sf <= 0.1:
+        parser.error(f"--s-sf {args.s_sf} outside 0 ... 0.1")
+    if args.radius < 1.5:
+        parser.error(f"--radius {args.radius} h is too small for a contact angle")
+    from . import scene
+
+    box = max(12.0, float(np.ceil(6.0 * args.radius)))
+    args.out.mkdir(parents=True, exist_ok=True)
+    wall = scene.flat_wall(box, box, thickness=1.0, lz=2 * args.radius + 6)
+    drop = scene.droplet(radius=args.radius, placement="lattice")
+    placed = scene.place_droplet(wall, drop, gap=0.5)
+    placed.write(args.out / "sessile.data")
+    steps = sessile_steps(args)
+    total = steps["eq"] + steps["ramp"] + steps["settle"] + steps["hold"]
+    variables = dict(steps, data="sessile.data", slist=f"{args.s_sf:g}", wall=args.wall, sigma=CALIBRATED_SIGMA,
+                     prefix="demo")
+    print(f"pfsph demo: sessile drop, R = {args.radius} h ({placed.n_fluid} fluid, {placed.n_wall} wall particles), "
+          f"s_sf = {args.s_sf:g}, Bo = 1, {args.wall} wall, {total} steps on {args.nprocs} rank(s); "
+          f"output in {args.out}/")
+    t0 = time.perf_counter()
+    run = run_deck(find_deck("sessile_drop.lmp"), args.out, variables=variables, nprocs=args.nprocs,
+                   total_steps=total, progress=True)
+    wall_s = time.perf_counter() - t0
+    result = measure_sessile(args.out / f"demo.s{args.s_sf:g}.dump", args.out / "contact_angle.png")
+    paper = PAPER_THETA.get(round(args.s_sf, 4))
+    result.update(s_sf=args.s_sf, radius=args.radius, wall=args.wall, steps=total, wall_seconds=wall_s,
+                  nprocs=args.nprocs, paper_theta=paper, calibrated_sigma=CALIBRATED_SIGMA, log=str(run.log))
+    (args.out / "result.json").write_text(json.dumps(result, indent=2))
+    paper_txt = f"paper: {paper:.0f} deg at s_sf = {args.s_sf:g}" if paper else "paper: no value at this s_sf"
+    print(f"\n  contact angle, cap fit          {result['theta_cap']:.1f} +- {result['theta_cap_std']:.1f} deg"
+          f"   ({paper_txt})")
+    print(f"  contact angle, four sections    {result['theta_sections']:.1f} +- "
+          f"{result['theta_sections_std']:.1f} deg  (paper's method)")
+    print(f"  surface tension sigma           {CALIBRATED_SIGMA}  (calibration table, docs/calibration.md; "
+          f"paper: {PAPER_SIGMA})")
+    print(f"  fluid below the wall top        {result['leaked']}")
+    print(f"  run time                        {wall_s:.1f} s")
+    print(f"  picture                         {args.out / 'contact_angle.png'}")
     return 0
 
 
