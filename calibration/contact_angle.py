@@ -16,6 +16,7 @@ cases already there are skipped.
 from __future__ import annotations
 
 import argparse
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -37,8 +38,18 @@ CASES = {
     "R2-const-t2-down": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.05 0.03 0.01"}),
     "R2-summed-t2-down": ((2.0, 12.0, 2.0), {"wall": "summed", "slist": "0.05 0.03 0.01"}),
     "R2.5-const-t1-down": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": DOWN}),
+    # held until stationary: chunks of 500 steps until the centre-of-mass height moves < 0.005 h (at most 8)
+    "R2-const-t1-down-st": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN, "hold": 500, "maxchunks": 8}),
+    "R2-const-t1-up-st": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP, "hold": 500, "maxchunks": 8}),
+    "R2.5-const-t1-down-st": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": DOWN, "hold": 500, "maxchunks": 8}),
+    "R2.5-const-t1-up-st": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": UP, "hold": 500, "maxchunks": 8}),
+    "R2-summed-t1-up-st": ((2.0, 12.0, 1.0), {"wall": "summed", "slist": "0.01 0.03 0.05", "hold": 500,
+                                              "maxchunks": 8}),
+    "R2-const-t1-up-st-mu0.1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.01 0.03 0.05", "hold": 500,
+                                                   "maxchunks": 8, "mu": 0.1}),
 }
-DEFAULTS = {"eq": 300, "ramp": 1500, "settle": 1500, "hold": 1500, "every": 100, "mu": 1.0}
+DEFAULTS = {"eq": 300, "ramp": 1500, "settle": 1500, "hold": 1500, "maxchunks": 1, "tol": 0.005, "every": 100,
+            "mu": 1.0}
 
 
 def make_scene(work: Path, radius: float, box: float, thickness: float) -> Path:
@@ -59,12 +70,14 @@ def analyse_stage(dump: Path) -> dict:
     nf = u.trajectory.n_frames
     fluid = u.select_atoms("type 1")
     wall = u.select_atoms("type 2")
-    leaks = []
+    leaks, depth = [], 0.0
     for _ in u.trajectory:
         top = wall.positions[:, 2].max()
-        leaks.append(int(np.count_nonzero(fluid.positions[:, 2] < top)))
-    out = {"frames": nf, "leak_max": max(leaks), "leak_last": leaks[-1]}
-    ca = ContactAngle(u).run(start=nf // 2)
+        z = fluid.positions[:, 2]
+        leaks.append(int(np.count_nonzero(z < top)))
+        depth = max(depth, float(top - z.min()))
+    out = {"frames": nf, "leak_max": max(leaks), "leak_last": leaks[-1], "leak_depth_max": depth}
+    ca = ContactAngle(u).run(start=max(nf // 2, nf - 10))  # second half, at most the last 1000 steps
     r = ca.results
     out.update(theta_cap=float(np.mean(r.theta_cap)), theta_cap_std=float(np.std(r.theta_cap)),
                theta_sec=float(np.mean(r.theta_mean)), theta_sec_std=float(np.std(r.theta_sections)),
@@ -86,10 +99,12 @@ def run_case(name: str) -> None:
     data = make_scene(work, radius, box, thickness)
     variables["data"] = data.name
     stages = variables["slist"].split()
-    total = variables.get("settle", 0) + variables["eq"] + variables["ramp"] + variables["hold"] * len(stages)
+    steps_run = None
+    deck = work / "sessile_drop.lmp"  # a snapshot: LAMMPS re-reads the deck at every jump
+    shutil.copyfile(INPUTS / "sessile_drop.lmp", deck)
     with Timer() as t:
         try:
-            run = run_deck(INPUTS / "sessile_drop.lmp", work, variables=variables)
+            run = run_deck(deck, work, variables=variables)
             status = "ok"
             log = run.output
         except Exception as exc:
@@ -102,14 +117,19 @@ def run_case(name: str) -> None:
                 particles = int(line.split()[0])
                 break
     g = ""
+    chunks = {}
     for line in log.splitlines():
+        if line.startswith("STAGE END"):  # "STAGE END s_sf = 0.03: step 1000, z_cm = ..."
+            chunks[line.split()[4].rstrip(":")] = int(line.split("step ")[1].split(",")[0])
+            steps_run = chunks[line.split()[4].rstrip(":")]
         if line.startswith("sessile drop:"):
             g = line.split("g = ")[1].split()[0]
     for order, s in enumerate(stages):
         row = {"name": f"{name}@{s}", "case": name, "R": radius, "box": box, "wall_thickness": thickness,
                "wall": variables["wall"], "direction": "down" if stages == sorted(stages, key=float, reverse=True)
-               else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": total,
-               "hold": variables["hold"], "mu": variables["mu"], "wall_s_case": t.seconds, "cores": cores()}
+               else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": steps_run,
+               "hold": variables["hold"], "maxchunks": variables["maxchunks"], "stage_end_step": chunks.get(s, ""),
+               "mu": variables["mu"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"
         if status != "ok" and not dump.is_file():
             row["status"] = status

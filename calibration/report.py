@@ -1,0 +1,168 @@
+"""Figures and summary numbers of docs/calibration.md from the CSV tables in docs/results/.
+
+    .venv/bin/python calibration/report.py
+
+Reads ``sigma.csv``, ``sigma_profiles.csv`` and ``contact_angle.csv``; writes
+``docs/figures/calibration_*.png``, ``docs/results/sigma_fit.csv`` and prints
+the tables quoted in docs/calibration.md.
+"""
+
+from __future__ import annotations
+
+import csv
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import FIGURES, RESULTS, append_row, load_table  # noqa: E402
+
+PAPER_THETA = {0.01: 110.0, 0.02: 80.0, 0.03: 60.0, 0.04: 40.0, 0.05: 25.0}
+PAPER_SIGMA = 0.25
+
+
+def f(x):
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def sigma_section(plt):
+    from pfsph.analysis.surface_tension import sigma_from_drops
+
+    rows = [r for r in load_table("sigma") if r.get("status") == "ok"]
+    print("\n## sigma per drop")
+    print("| case | particles | steps | mu | R | dP (R-h) | sigma (R-h) | sigma (R-1.5h) | n interior | n shell peak (r) | wall s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['name']} | {r.get('particles')} | {r['steps']} | {r.get('mu') or 1} | {f(r['radius']):.3f} | "
+              f"{f(r['dP']):.3f} ± {f(r['dP_std']):.3f} | {f(r['sigma']):.3f} ± {f(r['sigma_std']):.3f} | "
+              f"{f(r['sigma_rv15']):.3f} ± {f(r['sigma_std_rv15']):.3f} | {f(r['n_interior']):.1f} | "
+              f"{f(r['n_shell_peak']):.1f} ({f(r['r_shell_peak']):.2f}) | {f(r['wall_s']):.0f} |")
+    fits = {}
+    for label, key in (("R-h", ""), ("R-1.5h", "_rv15")):
+        sel = [r for r in rows if r["name"].endswith("-shared-lattice-mu3")]
+        if len(sel) < 3:
+            continue
+        radii = [f(r["radius" + key]) for r in sel]
+        dps = [f(r["dP" + key]) for r in sel]
+        fit = sigma_from_drops(radii, dps)
+        fits[label] = (radii, dps, fit)
+        print(f"\nslope fit ({label}, {len(sel)} drops): sigma = {fit['sigma']:.3f} ± {fit['sigma_err']:.3f}, "
+              f"intercept = {fit['intercept']:.3f} ± {fit['intercept_err']:.3f}, r^2 = {fit['r_squared']:.3f}")
+        fit_row = {"name": f"slope-{label}", "r_v": label, "n_drops": fit["n"], **fit}
+        if not any(x["name"] == fit_row["name"] for x in load_table("sigma_fit")):
+            append_row("sigma_fit", fit_row)
+    if fits:
+        fig, ax = plt.subplots(figsize=(5, 4))
+        for label, (radii, dps, fit) in fits.items():
+            x = 1 / np.asarray(radii)
+            ax.plot(x, dps, "o", label=f"r_v = {label}")
+            xx = np.linspace(0, x.max() * 1.1, 10)
+            ax.plot(xx, fit["intercept"] + 2 * fit["sigma"] * xx, "-",
+                    label=f"sigma = {fit['sigma']:.3f}, intercept {fit['intercept']:.3f}")
+        xx = np.linspace(0, ax.get_xlim()[1], 10)
+        ax.plot(xx, 2 * PAPER_SIGMA * xx, "k--", label="2 x 0.25 / R (paper)")
+        ax.set_xlabel("1/R (1/h)")
+        ax.set_ylabel("Delta P (virial, eq. 25)")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(FIGURES / "calibration_laplace.png", dpi=120)
+    prof = defaultdict(list)
+    path = RESULTS / "sigma_profiles.csv"
+    if path.is_file():
+        with open(path, newline="") as fh:
+            for name, r_, n_ in csv.reader(fh):
+                prof[name].append((float(r_), float(n_)))
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for name in ("R2.5-shared-lattice-mu3", "R2.5-shared-random-mu3", "R4.0-shared-lattice-mu3",
+                     "R2.5-each-lattice-mu3"):
+            if name in prof:
+                a = np.array(prof[name][-len(prof[name]):])
+                ax.plot(a[:, 0], a[:, 1], label=name)
+        ax.axhline(39.2, color="0.5", lw=0.8, ls="--")
+        ax.set_xlabel("r from drop centre (h)")
+        ax.set_ylabel("number density n(r) (1/h^3)")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(FIGURES / "calibration_density_profile.png", dpi=120)
+
+
+def angle_section(plt):
+    rows = [r for r in load_table("contact_angle")]
+    print("\n## contact angles")
+    print("| case | s_sf | theta cap | theta sections | drift (cap) | leaks max | status |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['case']} | {r['s_sf']} | {f(r.get('theta_cap')):.1f} ± {f(r.get('theta_cap_std')):.1f} | "
+              f"{f(r.get('theta_sec')):.1f} ± {f(r.get('theta_sec_std')):.1f} | {f(r.get('drift_cap')):+.1f} | "
+              f"{r.get('leak_max')} | {r.get('status')} |")
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    cases = sorted({r["case"] for r in rows})
+    for case in cases:
+        sel = [r for r in rows if r["case"] == case and r.get("status") == "ok"]
+        if not sel:
+            continue
+        s = np.array([f(r["s_sf"]) for r in sel])
+        th = np.array([f(r["theta_cap"]) for r in sel])
+        ts = np.array([f(r["theta_sec"]) for r in sel])
+        o = np.argsort(s)
+        line, = ax.plot(s[o], th[o], "o-", label=f"{case} cap")
+        ax.plot(s[o], ts[o], "x:", color=line.get_color(), label=f"{case} sections")
+    ks = sorted(PAPER_THETA)
+    ax.errorbar(ks, [PAPER_THETA[k] for k in ks], yerr=5, fmt="ks", label="paper (Fig. 5)")
+    ax.set_xlabel("s_sf")
+    ax.set_ylabel("static contact angle (deg)")
+    ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    fig.savefig(FIGURES / "calibration_contact_angle.png", dpi=120)
+
+
+def speed_section(plt):
+    sig = [r for r in load_table("sigma") if r.get("status") == "ok" and r["cohesion"] == "shared"
+           and f(r["s_ff"]) == 0.05]
+    ang = [r for r in load_table("contact_angle") if r.get("status") == "ok"]
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    ax = axes[0]
+    for r in sig:
+        ax.plot(f(r["wall_s"]), abs(f(r["sigma"]) - PAPER_SIGMA) / PAPER_SIGMA * 100, "o")
+        ax.annotate(f"R={f(r['R_set']):g}, {r['particles']} p", (f(r["wall_s"]),
+                    abs(f(r["sigma"]) - PAPER_SIGMA) / PAPER_SIGMA * 100), fontsize=6)
+    ax.set_xscale("log")
+    ax.set_xlabel("wall time per run (s, 1 core)")
+    ax.set_ylabel("|sigma - 0.25| / 0.25 (%)")
+    ax = axes[1]
+    by_case = defaultdict(list)
+    for r in ang:
+        s = round(f(r["s_sf"]), 4)
+        if s in PAPER_THETA:
+            by_case[r["case"]].append(abs(f(r["theta_cap"]) - PAPER_THETA[s]))
+    for case, err in by_case.items():
+        r0 = next(r for r in ang if r["case"] == case)
+        ax.plot(f(r0["wall_s_case"]), np.mean(err), "o")
+        ax.annotate(f"{case}, {r0['particles']} p", (f(r0["wall_s_case"]), np.mean(err)), fontsize=6)
+    ax.set_xscale("log")
+    ax.set_xlabel("wall time per run (s, 1 core)")
+    ax.set_ylabel("mean |theta_cap - paper| over s_sf = 0.01..0.05 (deg)")
+    fig.tight_layout()
+    fig.savefig(FIGURES / "calibration_speed_accuracy.png", dpi=120)
+
+
+def main() -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    sigma_section(plt)
+    angle_section(plt)
+    speed_section(plt)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
