@@ -17,6 +17,8 @@ endif()
 
 option(PFSPH_USE_WHEEL "Build against the LAMMPS PyPI wheel (else find_package(LAMMPS))" ON)
 set(LAMMPS_WHEEL_DIR "" CACHE PATH "Folder of the lammps Python package of the wheel")
+set(PFSPH_LAMMPS_SOURCE_DIR "" CACHE PATH
+  "LAMMPS source tree of an installed LAMMPS whose install lacks fmt/ (LAMMPS before 2023)")
 set(PFSPH_INSTALL_DIR "lib" CACHE STRING "Install folder of pfsphplugin.so")
 # The plugin is compiled where it is installed (pip builds it from source), so by
 # default it uses every instruction the build machine has.  Switch off for a
@@ -27,7 +29,7 @@ set(PFSPH_SOURCES
   lammps-package/pair_pfsph.cpp
   lammps-package/fix_pfsph_density.cpp
   lammps-package/fix_pfsph_dt.cpp
-  lammps-package/pfsph_plugin.cpp)
+  lammps-package/pfsph_register.cpp)
 
 # LAMMPS's CMake package version, "2025.7.22.4" (2023 and later) or "20210929"
 # (older releases), -> "22 Jul 2025", the form of LAMMPS's own version string,
@@ -47,18 +49,24 @@ function(pfsph_lammps_version numeric outvar outnumber)
   set(${outnumber} "${_number}" PARENT_SCOPE)
 endfunction()
 
-add_library(pfsphplugin MODULE ${PFSPH_SOURCES})
-set_target_properties(pfsphplugin PROPERTIES PREFIX "" SUFFIX ".so"
+# Two files: pfsphplugin.so, the one LAMMPS loads, is a loader that checks the
+# LAMMPS version with calls that exist in every version and only then opens
+# pfsphstyles.so (the styles) from its own folder; see pfsph_plugin.cpp.
+add_library(pfsphstyles MODULE ${PFSPH_SOURCES})
+add_library(pfsphplugin MODULE lammps-package/pfsph_plugin.cpp)
+target_link_libraries(pfsphplugin PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(pfsphplugin PRIVATE PFSPH_STYLES_LIBRARY="pfsphstyles.so")
+set_target_properties(pfsphplugin pfsphstyles PROPERTIES PREFIX "" SUFFIX ".so"
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_include_directories(pfsphplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammps-package)
-target_compile_definitions(pfsphplugin PRIVATE PFSPH_VERSION="${PROJECT_VERSION}")
+target_include_directories(pfsphstyles PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammps-package)
+target_compile_definitions(pfsphstyles PRIVATE PFSPH_VERSION="${PROJECT_VERSION}")
 # sqrt without the errno branch (the styles never read errno)
-target_compile_options(pfsphplugin PRIVATE -fno-math-errno)
+target_compile_options(pfsphstyles PRIVATE -fno-math-errno)
 if(PFSPH_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag("-march=native" PFSPH_HAVE_MARCH_NATIVE)
   if(PFSPH_HAVE_MARCH_NATIVE)
-    target_compile_options(pfsphplugin PRIVATE -march=native)
+    target_compile_options(pfsphstyles PRIVATE -march=native)
   endif()
 endif()
 
@@ -92,29 +100,48 @@ if(PFSPH_USE_WHEEL)
   if(NOT _rc EQUAL 0 OR NOT EXISTS "${_mpi_inc}/mpi.h")
     message(FATAL_ERROR "pfsph: mpi.h of the PyPI mpich package not found (pip install mpich)")
   endif()
-  target_include_directories(pfsphplugin PRIVATE "${_lmp_inc}" "${_mpi_inc}")
-  target_compile_definitions(pfsphplugin PRIVATE LAMMPS_SMALLBIG)
+  target_include_directories(pfsphstyles PRIVATE "${_lmp_inc}" "${_mpi_inc}")
+  target_compile_definitions(pfsphstyles PRIVATE LAMMPS_SMALLBIG)
   # symbols of liblammps and libmpi come from the lmp process that loads the plugin
   message(STATUS "pfsph: LAMMPS wheel ${LAMMPS_WHEEL_DIR} (version ${_lmp_numeric}), MPI headers ${_mpi_inc}")
 else()
   find_package(LAMMPS REQUIRED)
   set(_lmp_numeric "${LAMMPS_VERSION}")
-  target_link_libraries(pfsphplugin PRIVATE LAMMPS::lammps)
+  # the styles only (the loader must not pull a liblammps into another LAMMPS)
+  target_link_libraries(pfsphstyles PRIVATE LAMMPS::lammps)
   get_target_property(_lmp_incs LAMMPS::lammps INTERFACE_INCLUDE_DIRECTORIES)
+  set(_have_fmt OFF)
   foreach(_d IN LISTS _lmp_incs)
     if(EXISTS "${_d}/lammps/lammps.h")
-      target_include_directories(pfsphplugin PRIVATE "${_d}/lammps")
+      target_include_directories(pfsphstyles PRIVATE "${_d}/lammps")
+      set(_d "${_d}/lammps")
+    endif()
+    if(EXISTS "${_d}/fmt/format.h")
+      set(_have_fmt ON)
     endif()
   endforeach()
-  message(STATUS "pfsph: installed LAMMPS ${LAMMPS_LIBRARY} (version ${_lmp_numeric})")
+  # installs of LAMMPS before 2023 (e.g. 29 Sep 2021) lack the bundled fmt
+  # headers that utils.h includes: take them from the LAMMPS source tree
+  if(NOT _have_fmt)
+    if(NOT EXISTS "${PFSPH_LAMMPS_SOURCE_DIR}/src/fmt/format.h")
+      message(FATAL_ERROR "pfsph: the installed LAMMPS (${LAMMPS_DIR}) has no fmt/format.h "
+        "(LAMMPS ${_lmp_numeric} does not install it); give the LAMMPS source tree it was "
+        "built from: -DPFSPH_LAMMPS_SOURCE_DIR=<lammps> (the folder with src/ and cmake/)")
+    endif()
+    # after the install's own include folder, so only fmt/ comes from here
+    target_include_directories(pfsphstyles PRIVATE "${PFSPH_LAMMPS_SOURCE_DIR}/src")
+  endif()
+  message(STATUS "pfsph: installed LAMMPS ${LAMMPS_DIR} (version ${_lmp_numeric})")
 endif()
 
 pfsph_lammps_version("${_lmp_numeric}" PFSPH_LAMMPS_VERSION PFSPH_LAMMPS_VERSION_NUMBER)
 target_compile_definitions(pfsphplugin PRIVATE PFSPH_LAMMPS_VERSION="${PFSPH_LAMMPS_VERSION}"
   PFSPH_LAMMPS_VERSION_NUMBER=${PFSPH_LAMMPS_VERSION_NUMBER})
+target_compile_definitions(pfsphstyles PRIVATE PFSPH_LAMMPS_VERSION="${PFSPH_LAMMPS_VERSION}"
+  PFSPH_LAMMPS_VERSION_NUMBER=${PFSPH_LAMMPS_VERSION_NUMBER})
 message(STATUS "pfsph: plugin built for LAMMPS version '${PFSPH_LAMMPS_VERSION}' (${PFSPH_LAMMPS_VERSION_NUMBER})")
 
-install(TARGETS pfsphplugin LIBRARY DESTINATION ${PFSPH_INSTALL_DIR})
+install(TARGETS pfsphplugin pfsphstyles LIBRARY DESTINATION ${PFSPH_INSTALL_DIR})
 
 # pip install: the input decks travel with the Python package (pfsph/inputs)
 if(SKBUILD)

@@ -6,7 +6,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.pfsph-installed
 SOURCES := CMakeLists.txt pyproject.toml $(wildcard lammps-package/*.cpp lammps-package/*.h python/pfsph/*.py python/pfsph/*/*.py)
 
-.PHONY: all install demo test bench clean
+.PHONY: all install demo test bench clean lammps-openmpi test-openmpi
 
 all: install
 
@@ -29,6 +29,15 @@ test: install
 
 bench: install
 	$(PY) -m pfsph.bench
+
+# LAMMPS from Debian's source package built with Open MPI (cached in
+# /var/cache/pfsph by version), pfsph as its plugin and compiled into it
+lammps-openmpi:
+	cluster/build-lammps-openmpi.sh all
+
+# core tests against both Open MPI builds, and the plugin version check
+test-openmpi: install
+	cluster/test-openmpi.sh
 
 clean:
 	rm -rf build $(VENV) .pytest_cache

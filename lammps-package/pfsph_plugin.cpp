@@ -1,81 +1,87 @@
 /* ----------------------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
 
-   Plugin registration: one init function registers every pfsph style.
-   The plugin interface (lammpsplugin_t) is declared in pfsph_plugin_abi.h,
-   since installed LAMMPS trees do not ship lammpsplugin.h.
+   pfsphplugin.so: the file LAMMPS loads (`plugin load`, LAMMPS_PLUGIN_PATH).
+   It is a small loader that depends on nothing of LAMMPS but two functions
+   whose binary interface is the same in every LAMMPS version with plugins:
+   the C library call lammps_version() and utils::logmesg(LAMMPS *, string).
+   So it can check the version even in a LAMMPS it was not built for, where
+   the styles themselves (other class layouts, missing symbols) would fail
+   to load or, worse, load and compute garbage.  Only when the version
+   matches does it open pfsphstyles.so (same folder) and register the styles.
 ------------------------------------------------------------------------- */
 
 #include "pfsph_plugin_abi.h"
 
-#include "fix_pfsph_density.h"
-#include "fix_pfsph_dt.h"
-#include "pair_pfsph.h"
-
-#include "lammps.h"
-#include "utils.h"
-
-#include <cstring>
-
-using namespace LAMMPS_NS;
+#include <dlfcn.h>
+#include <string>
 
 #ifndef PFSPH_LAMMPS_VERSION
 #error "PFSPH_LAMMPS_VERSION (the LAMMPS version string this plugin is built for) must be defined"
 #endif
-#ifndef PFSPH_VERSION
-#define PFSPH_VERSION "unknown"
+#ifndef PFSPH_LAMMPS_VERSION_NUMBER
+#error "PFSPH_LAMMPS_VERSION_NUMBER (YYYYMMDD of that version) must be defined"
+#endif
+#ifndef PFSPH_STYLES_LIBRARY
+#define PFSPH_STYLES_LIBRARY "pfsphstyles.so"
 #endif
 
-static Pair *create_pair_pfsph(LAMMPS *lmp)
+extern "C" int lammps_version(void *handle);
+namespace LAMMPS_NS {
+class LAMMPS;
+namespace utils {
+  void logmesg(LAMMPS *lmp, const std::string &mesg);
+}
+}    // namespace LAMMPS_NS
+
+typedef void (*pfsph_register_func)(void *, void *, void *);
+
+// 20210929 -> "29 Sep 2021", LAMMPS's own spelling
+static std::string version_text(int number)
 {
-  return new PairPfsph(lmp);
+  static const char *const months[] = {"Jan", "Feb", "Mar", "Apr", "May", "Jun",
+                                       "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"};
+  const int month = (number / 100) % 100;
+  if (month < 1 || month > 12) return std::to_string(number);
+  return std::to_string(number % 100) + " " + months[month - 1] + " " + std::to_string(number / 10000);
 }
 
-static Fix *create_fix_pfsph_density(LAMMPS *lmp, int narg, char **arg)
+static void refuse(void *lmp, const std::string &why)
 {
-  return new FixPfsphDensity(lmp, narg, arg);
+  LAMMPS_NS::utils::logmesg(static_cast<LAMMPS_NS::LAMMPS *>(lmp),
+                            "ERROR: " + why + " No pfsph styles were registered.\n");
 }
 
-static Fix *create_fix_pfsph_dt(LAMMPS *lmp, int narg, char **arg)
+extern "C" PFSPH_PLUGIN_EXPORT void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
-  return new FixPfsphDt(lmp, narg, arg);
-}
-
-extern "C" PFSPH_PLUGIN_EXPORT void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
-{
-  auto lmp = static_cast<LAMMPS *>(ptr);
-  auto register_style = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
-
-  // a plugin built for another LAMMPS version has another class layout: refuse it
-  if (strcmp(lmp->version, PFSPH_LAMMPS_VERSION) != 0) {
-    utils::logmesg(lmp,
-                   "ERROR: pfsph plugin was built for LAMMPS version '{}' but is loaded into "
-                   "LAMMPS version '{}'; rebuild pfsph against this LAMMPS. No pfsph styles "
-                   "were registered.\n",
-                   PFSPH_LAMMPS_VERSION, lmp->version);
+  const int host = lammps_version(lmp);
+  if (host != PFSPH_LAMMPS_VERSION_NUMBER) {
+    refuse(lmp,
+           "pfsph plugin was built for LAMMPS version '" PFSPH_LAMMPS_VERSION
+           "' but is loaded into LAMMPS version '" +
+               version_text(host) + "'; rebuild pfsph against this LAMMPS.");
     return;
   }
 
-  lammpsplugin_t plugin;
-  plugin.version = PFSPH_LAMMPS_VERSION;
-  plugin.author = "pfsph developers";
-  plugin.handle = handle;
+  Dl_info self;
+  if (!dladdr(reinterpret_cast<void *>(&lammpsplugin_init), &self) || !self.dli_fname) {
+    refuse(lmp, "pfsph plugin cannot find its own file (dladdr failed).");
+    return;
+  }
+  std::string path(self.dli_fname);
+  const auto slash = path.rfind('/');
+  path = (slash == std::string::npos ? std::string() : path.substr(0, slash + 1)) + PFSPH_STYLES_LIBRARY;
 
-  plugin.style = "pair";
-  plugin.name = "pfsph";
-  plugin.info = "pfsph " PFSPH_VERSION " pair style pfsph (pairwise-force SPH)";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_pair_pfsph;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "pfsph/density";
-  plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/density (summation density + EOS)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_density;
-  (*register_style)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "pfsph/dt";
-  plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/dt (adaptive time step)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_dt;
-  (*register_style)(&plugin, lmp);
+  void *styles = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!styles) {
+    const char *err = dlerror();
+    refuse(lmp, "pfsph plugin cannot open " + path + ": " + (err ? err : "unknown error") + ".");
+    return;
+  }
+  auto reg = reinterpret_cast<pfsph_register_func>(dlsym(styles, "pfsph_register_styles"));
+  if (!reg) {
+    refuse(lmp, "pfsph plugin: " + path + " has no pfsph_register_styles().");
+    return;
+  }
+  (*reg)(lmp, handle, regfunc);
 }

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import shlex
 import subprocess
 import sys
 from dataclasses import dataclass, field
@@ -38,8 +39,12 @@ REPO = Path(__file__).resolve().parents[1]
 VENV_BIN = REPO / ".venv" / "bin"
 #: LAMMPS executable (override with the environment variable PFSPH_LMP).
 LMP = Path(os.environ.get("PFSPH_LMP", VENV_BIN / "lmp"))
-#: mpiexec matching the wheel's MPICH (override with PFSPH_MPIEXEC).
-MPIEXEC = Path(os.environ.get("PFSPH_MPIEXEC", VENV_BIN / "mpiexec"))
+#: mpiexec matching the wheel's MPICH (override with PFSPH_MPIEXEC, a command
+#: line such as "mpirun --allow-run-as-root --oversubscribe").
+MPIEXEC = os.environ.get("PFSPH_MPIEXEC", str(VENV_BIN / "mpiexec"))
+#: plugin to load with ``plugin load`` at the top of every deck (PFSPH_PLUGIN),
+#: for LAMMPS builds that do not auto-load LAMMPS_PLUGIN_PATH; empty: none.
+PLUGIN = os.environ.get("PFSPH_PLUGIN", "")
 KERNEL_PY = REPO / "python" / "pfsph" / "kernel.py"
 
 # Keep runs to one thread each: the test machine has few shared cores.
@@ -138,7 +143,7 @@ def run_lammps(
     workdir = Path(tmp_path)
     workdir.mkdir(parents=True, exist_ok=True)
     deck = workdir / name
-    deck.write_text(deck_text)
+    deck.write_text(f"plugin load {PLUGIN}\n{deck_text}" if PLUGIN else deck_text)
     logfile = workdir / (Path(name).stem + ".log")
     if logfile.exists():
         logfile.unlink()
@@ -148,7 +153,7 @@ def run_lammps(
         args += ["-var", str(key), *words]
     args += list(extra_args)
     if nprocs > 1:
-        args = [str(MPIEXEC), "-n", str(nprocs), *args]
+        args = [*shlex.split(MPIEXEC), "-n", str(nprocs), *args]
     env = dict(os.environ)
     env.update(_BASE_ENV)
     proc = subprocess.run(

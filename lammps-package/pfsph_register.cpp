@@ -1,0 +1,68 @@
+/* ----------------------------------------------------------------------
+   pfsph - pairwise-force SPH for LAMMPS
+
+   Style registration, in pfsphstyles.so next to pfsphplugin.so.  Called
+   by the loader (pfsph_plugin.cpp) only after it has checked that the
+   LAMMPS loading it is the version this library was compiled against.
+------------------------------------------------------------------------- */
+
+#include "pfsph_plugin_abi.h"
+
+#include "fix_pfsph_density.h"
+#include "fix_pfsph_dt.h"
+#include "pair_pfsph.h"
+
+#include "lammps.h"
+
+using namespace LAMMPS_NS;
+
+#ifndef PFSPH_LAMMPS_VERSION
+#error "PFSPH_LAMMPS_VERSION (the LAMMPS version string this plugin is built for) must be defined"
+#endif
+#ifndef PFSPH_VERSION
+#define PFSPH_VERSION "unknown"
+#endif
+
+static Pair *create_pair_pfsph(LAMMPS *lmp)
+{
+  return new PairPfsph(lmp);
+}
+
+static Fix *create_fix_pfsph_density(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixPfsphDensity(lmp, narg, arg);
+}
+
+static Fix *create_fix_pfsph_dt(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixPfsphDt(lmp, narg, arg);
+}
+
+extern "C" PFSPH_PLUGIN_EXPORT void pfsph_register_styles(void *ptr, void *handle, void *regfunc)
+{
+  auto lmp = static_cast<LAMMPS *>(ptr);
+  auto register_style = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
+
+  lammpsplugin_t plugin;
+  plugin.version = PFSPH_LAMMPS_VERSION;
+  plugin.author = "pfsph developers";
+  plugin.handle = handle;
+
+  plugin.style = "pair";
+  plugin.name = "pfsph";
+  plugin.info = "pfsph " PFSPH_VERSION " pair style pfsph (pairwise-force SPH)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_pair_pfsph;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "pfsph/density";
+  plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/density (summation density + EOS)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_density;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "pfsph/dt";
+  plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/dt (adaptive time step)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_dt;
+  (*register_style)(&plugin, lmp);
+}
