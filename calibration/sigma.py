@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import shutil
 import sys
 from pathlib import Path
 
@@ -25,7 +26,7 @@ from common import DENSITY, INPUTS, RESULTS, RUNS, SCALE, Timer, append_row, cor
 
 TABLE = "sigma"
 
-# name: (R, cohesion, s_ff, start, steps)
+# name: (R, cohesion, s_ff, start, steps[, mu (default 1)[, extra deck variables]]); dumps every 100 steps (first cases: steps/20)
 CASES = {
     "R2.0-shared-lattice": (2.0, "shared", 0.05, "lattice", 3000),
     "R2.5-shared-lattice": (2.5, "shared", 0.05, "lattice", 3000),
@@ -37,6 +38,16 @@ CASES = {
     "R2.5-each-lattice": (2.5, "each", 0.05, "lattice", 3000),
     "R3.0-shared-lattice-s0.035": (3.0, "shared", 0.035, "lattice", 3000),
     "R3.0-shared-lattice-s0.04": (3.0, "shared", 0.04, "lattice", 3000),
+    # mu = 1 leaves the breathing mode of the lattice start undamped for R >= 2.5 h: mu = 3, longer runs
+    "R2.0-shared-lattice-mu3": (2.0, "shared", 0.05, "lattice", 4000, 3.0),
+    "R2.5-shared-lattice-mu3": (2.5, "shared", 0.05, "lattice", 4000, 3.0),
+    "R3.0-shared-lattice-mu3": (3.0, "shared", 0.05, "lattice", 4000, 3.0),
+    "R3.5-shared-lattice-mu3": (3.5, "shared", 0.05, "lattice", 4000, 3.0),
+    "R4.0-shared-lattice-mu3": (4.0, "shared", 0.05, "lattice", 4000, 3.0),
+    "R2.5-each-lattice-mu3": (2.5, "each", 0.05, "lattice", 4000, 3.0),
+    "R2.5-shared-random-mu3": (2.5, "shared", 0.05, "random", 4000, 3.0),
+    "R2.5-shared-linear-mu3": (2.5, "shared", 0.05, "lattice", 4000, 3.0, {"eos": "linear"}),
+    "R3.0-shared-random-mu3": (3.0, "shared", 0.05, "random", 4000, 3.0),
 }
 
 
@@ -109,19 +120,25 @@ def analyse(dump: Path, radius: float) -> dict:
 def run_case(name: str) -> None:
     from pfsph.run import run_deck
 
-    radius, cohesion, s, start, steps = CASES[name]
+    radius, cohesion, s, start, steps, *rest = CASES[name]
+    mu = rest[0] if rest else 1.0
+    extra = rest[1] if len(rest) > 1 else {}
     work = RUNS / TABLE / name
     data = "drop.data"
     if start == "random":
         data = str(relaxed_drop(work / "relax", radius).relative_to(work))
-    every = max(steps // 20, 1)
+    every = 100
     variables = {"R": radius, "s": s, "cohesion": cohesion, "steps": steps, "every": every,
-                 "scale": SCALE, "dump": "drop.dump", "data": data, "start": "data" if start == "random" else "lattice", "mu": 1.0}
-    row = {"name": name, "R_set": radius, "cohesion": cohesion, "s_ff": s, "start": start, "steps": steps,
+                 "scale": SCALE, "dump": "drop.dump", "data": data, "start": "data" if start == "random" else "lattice", "mu": mu, **extra}
+    row = {"name": name, "R_set": radius, "cohesion": cohesion, "s_ff": s, "start": start, "steps": steps, "mu": mu, "every": every,
+           "eos": extra.get("eos", "vdw"),
            "cores": cores()}
+    work.mkdir(parents=True, exist_ok=True)
+    deck = work / "surface_tension.lmp"  # a snapshot of the deck as run
+    shutil.copyfile(INPUTS / "surface_tension.lmp", deck)
     with Timer() as t:
         try:
-            run_deck(INPUTS / "surface_tension.lmp", work, variables=variables)
+            run_deck(deck, work, variables=variables)
             status = "ok"
         except Exception as exc:  # a failed run is a result
             status = f"failed: {exc}"

@@ -1,0 +1,35 @@
+"""EOS numbers quoted in docs/calibration.md section 1 (no simulation).
+
+    .venv/bin/python calibration/eos_numbers.py
+"""
+
+from scipy.optimize import brentq
+
+KT, A, B, S = 1.6, 3.0, 1.0 / 3.0, 16.9975
+RHO0 = 39.2
+
+
+def p_vdw(rho):
+    x = rho / S
+    return KT * x / (1 - B * x) - A * x * x
+
+
+def dpdrho(rho, eps=1e-5):
+    return (p_vdw(rho + eps) - p_vdw(rho - eps)) / (2 * eps)
+
+
+c2 = dpdrho(RHO0)
+print(f"vdW (S = {S}): c^2 = dP/drho(39.2) = {c2:.4f}, c = {c2 ** 0.5:.4f}, "
+      f"compressibility 1/(rho c^2) = {1 / (RHO0 * c2):.4f}")
+for label, dp in (("Laplace 2 sigma/R, sigma = 0.35, R = 2 h", 0.35), ("Laplace, sigma = 0.35, R = 4 h", 0.175)):
+    print(f"{label}: dP = {dp:.3f} -> drho/rho = {dp / c2 / RHO0 * 100:.2f} %")
+for sigma in (0.25, 0.35):
+    V = 4.0 / 3.0 * 3.14159265 * 8.0
+    g = sigma / (RHO0 * V ** (2.0 / 3.0))
+    h = 3.0
+    print(f"Bo = 1, R = 2 h drop, sigma = {sigma}: g = {g:.3g}; hydrostatic rho g H over H = {h} h: "
+          f"{RHO0 * g * h:.4f} -> drho/rho = {RHO0 * g * h / c2 / RHO0 * 100:.2f} %")
+for p in (1.29, 1.45, 1.69, -1.82):
+    print(f"P_EOS = {p:+.2f} <-> rho = {brentq(lambda r: p_vdw(r) - p, 31.8, 50.9):.2f}")
+print("linear EOS with the same c at rho0 = 39.2: P = c^2 (rho - 39.2); c^2 =", f"{c2:.4f}",
+      "(no liquid-gas loop: P < 0 for all rho < 39.2, minimum -c^2 39.2 =", f"{-c2 * RHO0:.1f})")

@@ -1,0 +1,73 @@
+"""Surface tension of a planar slab from the pressure tensor (no curvature, no r_v).
+
+    .venv/bin/python calibration/sigma_slab.py [--only NAME ...]
+
+Runs ``inputs/surface_tension_slab.lmp`` (serial, one core) and averages
+sigma = (Lz/2)[P_zz - (P_xx + P_yy)/2] over the second half of the thermo
+output; one row per case to ``docs/results/sigma_slab.csv`` (skipped if there).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import INPUTS, RUNS, SCALE, Timer, append_row, cores, done  # noqa: E402
+
+TABLE = "sigma_slab"
+# name: (cohesion, s_ff, steps)
+CASES = {
+    "slab-shared-s0.05": ("shared", 0.05, 4000),
+    "slab-each-s0.05": ("each", 0.05, 4000),
+    "slab-shared-s0.035": ("shared", 0.035, 4000),
+    "slab-shared-s0.095": ("shared", 0.095, 4000),
+    "slab-shared-s0.07": ("shared", 0.07, 4000),
+}
+
+
+def run_case(name: str) -> None:
+    from pfsph.dumpio import read_log
+    from pfsph.run import run_deck
+
+    cohesion, s, steps = CASES[name]
+    work = RUNS / TABLE / name
+    work.mkdir(parents=True, exist_ok=True)
+    deck = work / "surface_tension_slab.lmp"
+    shutil.copyfile(INPUTS / "surface_tension_slab.lmp", deck)
+    row = {"name": name, "cohesion": cohesion, "s_ff": s, "steps": steps, "cores": cores()}
+    with Timer() as t:
+        try:
+            run_deck(deck, work, variables={"s": s, "cohesion": cohesion, "steps": steps, "scale": SCALE})
+            row["status"] = "ok"
+        except Exception as exc:
+            row["status"] = f"failed: {exc}"
+    row["wall_s"] = t.seconds
+    if row["status"] == "ok":
+        th = read_log(work / "log.lammps")[-1]
+        half = len(th["Step"]) // 2
+        sig = th["v_sigma"][half:]
+        row.update(particles=int(th["Atoms"][0]), sigma=float(np.mean(sig)), sigma_std=float(np.std(sig)),
+                   sigma_sem=float(np.std(sig) / np.sqrt(max(len(sig) - 1, 1))),
+                   pxx=float(np.mean(th["Pxx"][half:])), pyy=float(np.mean(th["Pyy"][half:])),
+                   pzz=float(np.mean(th["Pzz"][half:])), lz=float(th["Lz"][0]), frames=int(len(sig)))
+    append_row(TABLE, row)
+    print(name, {k: row.get(k) for k in ("sigma", "sigma_std", "wall_s", "status")}, flush=True)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--only", nargs="*")
+    args = p.parse_args(argv)
+    for name in args.only or CASES:
+        if not done(TABLE, name):
+            run_case(name)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
