@@ -77,6 +77,23 @@ def sigma_section(plt):
         with open(path, newline="") as fh:
             for name, r_, n_ in csv.reader(fh):
                 prof[name].append((float(r_), float(n_)))
+        radius = {r["name"]: f(r["radius"]) for r in rows}
+        print("\n| drop | n(r < R - 1.5h) | n(R - 1.5h ... R - 0.6h) | skin peak n (at r) |")
+        print("|---|---|---|---|")
+        for name, vals in prof.items():
+            if name not in radius:
+                continue
+            a = np.array(vals)
+            r_, n_ = a[:, 0], a[:, 1]
+            vol = 4.0 / 3.0 * np.pi * ((r_ + 0.05) ** 3 - (r_ - 0.05) ** 3)
+            R = radius[name]
+
+            def avg(lo, hi):
+                m = (r_ >= lo) & (r_ < hi)
+                return float((n_[m] * vol[m]).sum() / vol[m].sum())
+
+            k = int(np.argmax(n_ * (r_ > R - 1.0)))
+            print(f"| {name} | {avg(0, R - 1.5):.1f} | {avg(R - 1.5, R - 0.6):.1f} | {n_[k]:.0f} (R - {R - r_[k]:.2f}) |")
         fig, ax = plt.subplots(figsize=(6, 4))
         for name in ("R2.5-shared-lattice-mu3", "R2.5-shared-random-mu3", "R4.0-shared-lattice-mu3",
                      "R2.5-each-lattice-mu3"):

@@ -57,6 +57,9 @@ def relaxed_drop(workdir: Path, radius: float, seed: int = 1) -> Path:
     from pfsph.run import run_deck
 
     workdir.mkdir(parents=True, exist_ok=True)
+    if (workdir / "relaxed.data").is_file():  # resume: relaxation already done
+        path, _ = scene.carve_droplet(workdir / "relaxed.data", radius).write(workdir / "drop.data")
+        return path
     length = float(np.ceil(2 * radius + 1.0))
     box = scene.random_box(length, density=DENSITY, seed=seed)
     box.write(workdir / "random.data")

@@ -2,10 +2,13 @@
 
 Small drops and short runs of the shipped decks, one core:
 
-* a free drop of R = 2 h (inputs/surface_tension.lmp, s_ff = 0.05, cohesion
-  shared): the Young-Laplace surface tension sigma = R dP / 2 stays in its
-  calibrated band;
-* a sessile drop of R = 2 h on a 1 h wall with constant wall density
+* a thin planar slab (inputs/surface_tension_slab.lmp, 1470 particles,
+  s_ff = 0.05, cohesion shared): the surface tension from the pressure tensor,
+  sigma = (Lz/2)(P_zz - (P_xx + P_yy)/2), stays in its calibrated band (the
+  calibration's reference value is 0.131 for the 5566-particle slab; this
+  thinner, shorter run reads 0.13-0.14), and the Laplace pressure of a small
+  free drop stays positive;
+* a sessile drop of R = 2 h on a 10 x 10 h, 1 h thick wall with constant wall density
   (inputs/sessile_drop.lmp, Bo = 1) taken through s_sf = 0.001, 0.01, 0.03, 0.05
   in increasing order (each angle approached from above, as the drop spreads;
   the first, weak stage lets the drop land without overshooting): the
@@ -27,9 +30,9 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 INPUTS = REPO / "inputs"
 
-#: calibrated band of sigma for this short R = 2 h run (docs/calibration.md: 0.35 +- 0.01 at mu = 1, 3000 steps;
-#: per-drop sigma between R = 2 and 4 h scatters by about 20 %)
-SIGMA_BAND = (0.28, 0.45)
+#: calibrated band of the slab sigma at s_ff = 0.05 (docs/calibration.md section 3: 0.131 +- 0.003;
+#: the mean field of the cohesion force gives 0.129; s_ff = 0.035 gives 0.008 and s_ff = 0.095 gives 0.325)
+SIGMA_BAND = (0.10, 0.17)
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +43,7 @@ def sessile(tmp_path_factory):
     from pfsph.run import run_deck
 
     work = tmp_path_factory.mktemp("sessile")
-    wall = scene.flat_wall(12.0, 12.0, thickness=1.0, lz=10.0)
+    wall = scene.flat_wall(10.0, 10.0, thickness=1.0, lz=9.0)
     drop = scene.droplet(radius=2.0, placement="lattice")
     scene.place_droplet(wall, drop, gap=0.5).write(work / "sessile.data")
     stages = ("0.001", "0.01", "0.03", "0.05")
@@ -59,16 +62,25 @@ def sessile(tmp_path_factory):
 
 
 def test_sigma_in_calibrated_band(tmp_path):
+    from pfsph.dumpio import read_log
+    from pfsph.run import run_deck
+
+    run_deck(INPUTS / "surface_tension_slab.lmp", tmp_path, timeout=200,
+             variables={"cells": 7, "steps": 3000, "every": 100})
+    thermo = read_log(tmp_path / "log.lammps")[-1]
+    sigma = float(np.mean(thermo["v_sigma"][-11:]))  # last 1000 steps
+    assert SIGMA_BAND[0] <= sigma <= SIGMA_BAND[1], f"slab sigma = {sigma:.3f} left the calibrated band {SIGMA_BAND}"
+
+
+def test_free_drop_laplace_pressure_positive(tmp_path):
     from pfsph.analysis.surface_tension import SurfaceTension
     from pfsph.dumpio import STRESS_COLUMNS, open_dump
     from pfsph.run import run_deck
 
     run_deck(INPUTS / "surface_tension.lmp", tmp_path, timeout=200,
-             variables={"R": 2.0, "steps": 2000, "every": 100, "mu": 3.0, "dump": "drop.dump"})
+             variables={"R": 2.0, "steps": 1000, "every": 100, "mu": 3.0, "dump": "drop.dump"})
     u = open_dump(tmp_path / "drop.dump", columns=STRESS_COLUMNS)
     res = SurfaceTension(u).run(start=u.trajectory.n_frames // 2).results
-    sigma = float(np.mean(res.sigma))
-    assert SIGMA_BAND[0] <= sigma <= SIGMA_BAND[1], f"sigma = {sigma:.3f} left the calibrated band {SIGMA_BAND}"
     assert float(np.mean(res.pressure)) > 0, "the Laplace pressure of a free drop must be positive"
 
 
