@@ -49,7 +49,7 @@ def sessile(tmp_path_factory):
     stages = ("0.001", "0.01", "0.03", "0.05")
     run_deck(INPUTS / "sessile_drop.lmp", work, timeout=300,
              variables={"data": "sessile.data", "slist": " ".join(stages), "wall": "constant", "eq": 100,
-                        "ramp": 1000, "settle": 1000, "hold": 600, "every": 100, "sigma": 0.35})
+                        "ramp": 1000, "settle": 1000, "hold": 600, "every": 100, "s": 0.05, "sigma": 0.131})
     angles = {}
     for s in stages[1:]:
         u = open_dump(work / f"sessile.s{s}.dump")

@@ -1,6 +1,6 @@
 """The newcomer's demo: a sessile drop on a flat wall and its static contact angle.
 
-    python -m pfsph.demo [--s-sf 0.03] [--radius 2] [--wall constant] [--np 1] [--out demo-output]
+    python -m pfsph.demo [--s-sf 0.04] [--s-ff 0.078] [--radius 2] [--wall constant] [--np 1] [--out demo-output]
     python -m pfsph.demo --free-drop [--radius 2.5] [--steps 3000]
 
 Default: the paper's section 3.2 protocol at low resolution (``inputs/sessile_drop.lmp``):
@@ -118,9 +118,11 @@ def free_drop_main(argv=None) -> int:
 #: Paper's static contact angles (section 3.2, Fig. 5) for s_sf = 0.01 ... 0.05, degrees.
 PAPER_THETA = {0.01: 110.0, 0.02: 80.0, 0.03: 60.0, 0.04: 40.0, 0.05: 25.0}
 
-#: This model's calibration (docs/calibration.md, docs/results/): s_ff = 0.05, cohesion shared,
-#: vdW scale 16.9975, constant wall density 39.2, R = 2 h, Bo = 1.
-CALIBRATED_SIGMA = 0.32
+#: Surface tension of this model from the planar-slab calibration (docs/calibration.md section 3,
+#: docs/results/sigma_slab.csv), cohesion shared, vdW scale 16.9975, by s_ff.
+CALIBRATED_SIGMA = {0.035: 0.008, 0.05: 0.131, 0.07: 0.217, 0.078: 0.25, 0.095: 0.325}
+#: calibrated s_ff (sigma = 0.25) and the s_sf that gives about 60 deg with it (docs/calibration.md section 4)
+DEFAULT_S_FF = 0.078
 DEFAULT_S_SF = 0.04
 
 
@@ -168,6 +170,8 @@ def main(argv=None) -> int:
                                      epilog="--free-drop runs the free-drop demo of section 3.1 instead")
     parser.add_argument("--s-sf", type=float, default=DEFAULT_S_SF,
                         help=f"fluid-solid strength s_sf (default {DEFAULT_S_SF}: about 60 deg, docs/calibration.md)")
+    parser.add_argument("--s-ff", type=float, default=DEFAULT_S_FF,
+                        help=f"fluid-fluid strength s_ff (default {DEFAULT_S_FF}: sigma = 0.25, docs/calibration.md)")
     parser.add_argument("--radius", type=float, default=2.0, help="drop radius in h (default 2)")
     parser.add_argument("--wall", choices=["constant", "summed"], default="constant",
                         help="wall density: constant 39.2 (default, calibrated) or summed (paper's literal)")
@@ -190,10 +194,11 @@ def main(argv=None) -> int:
     placed.write(args.out / "sessile.data")
     steps = sessile_steps(args)
     total = steps["eq"] + steps["ramp"] + steps["settle"] + steps["hold"]
-    variables = dict(steps, data="sessile.data", slist=f"{args.s_sf:g}", wall=args.wall, sigma=CALIBRATED_SIGMA,
-                     prefix="demo")
+    sigma = CALIBRATED_SIGMA.get(round(args.s_ff, 4))
+    variables = dict(steps, data="sessile.data", slist=f"{args.s_sf:g}", wall=args.wall, s=args.s_ff,
+                     sigma=sigma if sigma else 0.25, prefix="demo")
     print(f"pfsph demo: sessile drop, R = {args.radius} h ({placed.n_fluid} fluid, {placed.n_wall} wall particles), "
-          f"s_sf = {args.s_sf:g}, Bo = 1, {args.wall} wall, {total} steps on {args.nprocs} rank(s); "
+          f"s_ff = {args.s_ff:g}, s_sf = {args.s_sf:g}, Bo = 1, {args.wall} wall, {total} steps on {args.nprocs} rank(s); "
           f"output in {args.out}/")
     t0 = time.perf_counter()
     run = run_deck(find_deck("sessile_drop.lmp"), args.out, variables=variables, nprocs=args.nprocs,
@@ -202,15 +207,16 @@ def main(argv=None) -> int:
     result = measure_sessile(args.out / f"demo.s{args.s_sf:g}.dump", args.out / "contact_angle.png")
     paper = PAPER_THETA.get(round(args.s_sf, 4))
     result.update(s_sf=args.s_sf, radius=args.radius, wall=args.wall, steps=total, wall_seconds=wall_s,
-                  nprocs=args.nprocs, paper_theta=paper, calibrated_sigma=CALIBRATED_SIGMA, log=str(run.log))
+                  nprocs=args.nprocs, paper_theta=paper, s_ff=args.s_ff, calibrated_sigma=sigma, log=str(run.log))
     (args.out / "result.json").write_text(json.dumps(result, indent=2))
     paper_txt = f"paper: {paper:.0f} deg at s_sf = {args.s_sf:g}" if paper else "paper: no value at this s_sf"
     print(f"\n  contact angle, cap fit          {result['theta_cap']:.1f} +- {result['theta_cap_std']:.1f} deg"
           f"   ({paper_txt})")
     print(f"  contact angle, four sections    {result['theta_sections']:.1f} +- "
           f"{result['theta_sections_std']:.1f} deg  (paper's method)")
-    print(f"  surface tension sigma           {CALIBRATED_SIGMA}  (calibration table, docs/calibration.md; "
-          f"paper: {PAPER_SIGMA})")
+    sigma_txt = f"{sigma:g}" if sigma else "not calibrated at this s_ff"
+    print(f"  surface tension sigma           {sigma_txt}  (calibration table at s_ff = {args.s_ff:g}, "
+          f"planar slab, docs/calibration.md; paper: {PAPER_SIGMA} at s_ff = 0.05)")
     print(f"  fluid below the wall top        {result['leaked']}")
     print(f"  run time                        {wall_s:.1f} s")
     print(f"  picture                         {args.out / 'contact_angle.png'}")
