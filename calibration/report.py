@@ -117,23 +117,30 @@ def angle_section(plt):
         print(f"| {r['case']} | {r['s_sf']} | {f(r.get('theta_cap')):.1f} ± {f(r.get('theta_cap_std')):.1f} | "
               f"{f(r.get('theta_sec')):.1f} ± {f(r.get('theta_sec_std')):.1f} | {f(r.get('drift_cap')):+.1f} | "
               f"{r.get('leak_max')} | {r.get('status')} |")
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    cases = sorted({r["case"] for r in rows})
-    for case in cases:
-        sel = [r for r in rows if r["case"] == case and r.get("status") == "ok"]
-        if not sel:
-            continue
-        s = np.array([f(r["s_sf"]) for r in sel])
-        th = np.array([f(r["theta_cap"]) for r in sel])
-        ts = np.array([f(r["theta_sec"]) for r in sel])
-        o = np.argsort(s)
-        line, = ax.plot(s[o], th[o], "o-", label=f"{case} cap")
-        ax.plot(s[o], ts[o], "x:", color=line.get_color(), label=f"{case} sections")
+    panels = [
+        ("s_ff = 0.05, R = 2 h", ["R2-const-t1-up-st", "R2-const-t1-down-st", "R2-summed-t1-down",
+                                  "R2-summed-t2-down", "R2.5-const-t1-up-st", "R2.5-const-t1-down-st"]),
+        ("s_ff = 0.078 and 0.095 (sigma = 0.25 and 0.33), R = 2 h",
+         ["R2-const-t1-up-st-sff0.078", "R2-const-t1-down-st-sff0.078", "R2-const-t1-up-st-sff0.095"]),
+    ]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
     ks = sorted(PAPER_THETA)
-    ax.errorbar(ks, [PAPER_THETA[k] for k in ks], yerr=5, fmt="ks", label="paper (Fig. 5)")
-    ax.set_xlabel("s_sf")
-    ax.set_ylabel("static contact angle (deg)")
-    ax.legend(fontsize=6, ncol=2)
+    for ax, (title, cases) in zip(axes, panels):
+        for case in cases:
+            sel = [r for r in rows if r["case"] == case and r.get("status") == "ok"]
+            if not sel:
+                continue
+            s = np.array([f(r["s_sf"]) for r in sel])
+            th = np.array([f(r["theta_cap"]) for r in sel])
+            ts = np.array([f(r["theta_sec"]) for r in sel])
+            o = np.argsort(s)
+            line, = ax.plot(s[o], th[o], "o-", label=f"{case} (cap)")
+            ax.plot(s[o], ts[o], "x:", color=line.get_color(), label="  sections")
+        ax.errorbar(ks, [PAPER_THETA[k] for k in ks], yerr=5, fmt="ks", label="paper (Fig. 5, s_ff = 0.05)")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("s_sf")
+        ax.legend(fontsize=6)
+    axes[0].set_ylabel("static contact angle (deg)")
     fig.tight_layout()
     fig.savefig(FIGURES / "calibration_contact_angle.png", dpi=120)
 
@@ -144,13 +151,18 @@ def speed_section(plt):
     ang = [r for r in load_table("contact_angle") if r.get("status") == "ok"]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
     ax = axes[0]
-    for r in sig:
-        ax.plot(f(r["wall_s"]), abs(f(r["sigma"]) - PAPER_SIGMA) / PAPER_SIGMA * 100, "o")
-        ax.annotate(f"R={f(r['R_set']):g}, {r['particles']} p", (f(r["wall_s"]),
-                    abs(f(r["sigma"]) - PAPER_SIGMA) / PAPER_SIGMA * 100), fontsize=6)
+    ref = 0.131  # planar slab at s_ff = 0.05 (sigma_slab.csv)
+    for key, marker, lab in (("sigma", "o", "r_v = R - h"), ("sigma_rv15", "s", "r_v = R - 1.5h")):
+        x = [f(r["wall_s"]) for r in sig]
+        y = [abs(f(r[key]) - ref) / ref * 100 for r in sig]
+        ax.plot(x, y, marker, label=lab)
+        for r, xx, yy in zip(sig, x, y):
+            ax.annotate(f"R={f(r['R_set']):g},mu={r.get('mu') or 1}", (xx, yy), fontsize=5)
     ax.set_xscale("log")
-    ax.set_xlabel("wall time per run (s, 1 core)")
-    ax.set_ylabel("|sigma - 0.25| / 0.25 (%)")
+    ax.set_yscale("log")
+    ax.set_xlabel("wall time per run (s, 1 loaded core)")
+    ax.set_ylabel("|sigma_drop - sigma_slab| / sigma_slab (%)")
+    ax.legend(fontsize=7)
     ax = axes[1]
     by_case = defaultdict(list)
     for r in ang:
