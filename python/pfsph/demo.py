@@ -123,7 +123,7 @@ PAPER_THETA = {0.01: 110.0, 0.02: 80.0, 0.03: 60.0, 0.04: 40.0, 0.05: 25.0}
 CALIBRATED_SIGMA = {0.035: 0.008, 0.05: 0.131, 0.07: 0.217, 0.078: 0.25, 0.095: 0.325}
 #: calibrated s_ff (sigma = 0.25) and the s_sf that gives about 60 deg with it (docs/calibration.md section 4)
 DEFAULT_S_FF = 0.078
-DEFAULT_S_SF = 0.04
+DEFAULT_S_SF = 0.06
 
 
 def sessile_steps(args) -> dict:
@@ -155,7 +155,9 @@ def measure_sessile(dump: Path, picture: Path) -> dict:
     fig.axes[0].set_title("sessile drop, last frame: cap fit (black), section tangents (red)")
     fig.savefig(picture, dpi=120)
     leaked = int(np.count_nonzero(fluid[:, 2] < dropmod.wall_top(wall)))
-    return {"frames": int(nframes - nframes // 2),
+    contact = float(np.mean(last["sections"]["contact_radius"]))
+    return {"frames": int(nframes - nframes // 2), "section_contact_radius": contact,
+            "cap_base_radius": float(last["cap"]["base_radius"]),
             "theta_cap": float(np.mean(res.theta_cap)), "theta_cap_std": float(np.std(res.theta_cap)),
             "theta_sections": float(np.mean(res.theta_mean)),
             "theta_sections_std": float(np.std(res.theta_sections)), "leaked": leaked}
@@ -212,8 +214,14 @@ def main(argv=None) -> int:
     paper_txt = f"paper: {paper:.0f} deg at s_sf = {args.s_sf:g}" if paper else "paper: no value at this s_sf"
     print(f"\n  contact angle, cap fit          {result['theta_cap']:.1f} +- {result['theta_cap_std']:.1f} deg"
           f"   ({paper_txt})")
+    note = "paper's method"
+    if result["section_contact_radius"] < 0.5 * result["cap_base_radius"]:
+        # the cubic hull fit put the contact line near the axis: the drop's one-particle foot
+        # defeats it (docs/calibration.md section 4.2); the cap fit is the value to use
+        note = (f"paper's method; FAILED here: its contact line lies {result['section_contact_radius']:.2f} h "
+                f"from the axis, the cap's base radius is {result['cap_base_radius']:.2f} h")
     print(f"  contact angle, four sections    {result['theta_sections']:.1f} +- "
-          f"{result['theta_sections_std']:.1f} deg  (paper's method)")
+          f"{result['theta_sections_std']:.1f} deg  ({note})")
     sigma_txt = f"{sigma:g}" if sigma else "not calibrated at this s_ff"
     print(f"  surface tension sigma           {sigma_txt}  (calibration table at s_ff = {args.s_ff:g}, "
           f"planar slab, docs/calibration.md; paper: {PAPER_SIGMA} at s_ff = 0.05)")
