@@ -8,8 +8,8 @@ Small drops and short runs of the shipped decks, one core:
   calibration's reference value is 0.131 for the 5566-particle slab; this
   thinner, shorter run reads 0.13-0.14), and the Laplace pressure of a small
   free drop stays positive;
-* a sessile drop of R = 2 h on a 10 x 10 h, 1 h thick wall with constant wall density
-  (inputs/sessile_drop.lmp, Bo = 1) taken through s_sf = 0.001, 0.01, 0.03, 0.05
+* a sessile drop of R = 2 h on a 12 x 12 h, 1 h thick wall with constant wall density
+  (inputs/sessile_drop.lmp, s_ff = 0.05) taken through s_sf = 0.001, 0.01, 0.03, 0.05
   in increasing order (each angle approached from above, as the drop spreads;
   the first, weak stage lets the drop land without overshooting): the
   contact angle decreases with s_sf, is above 90 deg at s_sf = 0.01 and below
@@ -43,13 +43,16 @@ def sessile(tmp_path_factory):
     from pfsph.run import run_deck
 
     work = tmp_path_factory.mktemp("sessile")
-    wall = scene.flat_wall(10.0, 10.0, thickness=1.0, lz=9.0)
+    wall = scene.flat_wall(12.0, 12.0, thickness=1.0, lz=10.0)
     drop = scene.droplet(radius=2.0, placement="lattice")
     scene.place_droplet(wall, drop, gap=0.5).write(work / "sessile.data")
     stages = ("0.001", "0.01", "0.03", "0.05")
     run_deck(INPUTS / "sessile_drop.lmp", work, timeout=300,
              variables={"data": "sessile.data", "slist": " ".join(stages), "wall": "constant", "eq": 100,
-                        "ramp": 1000, "settle": 1000, "hold": 600, "every": 100, "s": 0.05, "sigma": 0.131})
+                        "ramp": 1000, "settle": 1000, "hold": 600, "every": 100, "s": 0.05,
+                        # g chosen for sigma = 0.35 (Bo = 2.7 with the slab sigma 0.131): a stronger pull lands the
+                        # drop within the ramp; with Bo = 1 it is still spreading at the end of these short stages
+                        "sigma": 0.35})
     angles = {}
     for s in stages[1:]:
         u = open_dump(work / f"sessile.s{s}.dump")
