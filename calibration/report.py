@@ -118,7 +118,7 @@ def angle_section(plt):
               f"{f(r.get('theta_sec')):.1f} ± {f(r.get('theta_sec_std')):.1f} | {f(r.get('drift_cap')):+.1f} | "
               f"{r.get('leak_max')} | {r.get('status')} |")
     panels = [
-        ("s_ff = 0.05, R = 2 h", ["R2-const-t1-up-st", "R2-const-t1-down-st", "R2-summed-t1-down",
+        ("s_ff = 0.05 (R = 2 and 2.5 h; g for sigma = 0.32)", ["R2-const-t1-up-st", "R2-const-t1-down-st", "R2-summed-t1-down",
                                   "R2-summed-t2-down", "R2.5-const-t1-up-st", "R2.5-const-t1-down-st"]),
         ("s_ff = 0.078 and 0.095 (sigma = 0.25 and 0.33), R = 2 h",
          ["R2-const-t1-up-st-sff0.078", "R2-const-t1-down-st-sff0.078", "R2-const-t1-up-st-sff0.095"]),
