@@ -47,8 +47,21 @@ CASES = {
                                               "maxchunks": 8}),
     "R2-const-t1-up-st-mu0.1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.01 0.03 0.05", "hold": 500,
                                                    "maxchunks": 8, "mu": 0.1}),
+    # s_ff = 0.095: the slab surface tension 0.25 (docs/calibration.md), g for sigma = 0.25 (Bo = 1)
+    "R2-const-t1-up-st-sff0.095": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.05 0.07 0.095",
+                                                      "hold": 500, "maxchunks": 8, "s": 0.095, "sigma": 0.25}),
+    "R2-const-t1-down-st-sff0.095": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.095 0.07 0.05 0.03 0.02 0.01 0.005",
+                                                        "hold": 500, "maxchunks": 8, "s": 0.095, "sigma": 0.25}),
+    # s_ff = 0.078: interpolated slab sigma = 0.25 (docs/calibration.md section 3.4), g for sigma = 0.25
+    "R2-const-t1-up-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.04 0.05 0.06 0.08",
+                                                      "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
+    "R2-const-t1-down-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.06 0.05 0.04 0.03 0.02 0.01 0.005",
+                                                        "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
+    # is a 2 h wall tight where the 1 h wall let particles in (s_ff = 0.078, s_sf = 0.08)?
+    "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
+                                                     "sigma": 0.25}),
 }
-DEFAULTS = {"eq": 300, "ramp": 1500, "settle": 1500, "hold": 1500, "maxchunks": 1, "tol": 0.005, "every": 100,
+DEFAULTS = {"s": 0.05, "sigma": 0.32, "eq": 300, "ramp": 1500, "settle": 1500, "hold": 1500, "maxchunks": 1, "tol": 0.005, "every": 100,
             "mu": 1.0}
 
 
@@ -129,7 +142,7 @@ def run_case(name: str) -> None:
                "wall": variables["wall"], "direction": "down" if stages == sorted(stages, key=float, reverse=True)
                else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": steps_run,
                "hold": variables["hold"], "maxchunks": variables["maxchunks"], "stage_end_step": chunks.get(s, ""),
-               "mu": variables["mu"], "wall_s_case": t.seconds, "cores": cores()}
+               "mu": variables["mu"], "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"
         if status != "ok" and not dump.is_file():
             row["status"] = status

@@ -27,6 +27,7 @@ CASES = {
     "slab-shared-s0.035": ("shared", 0.035, 4000),
     "slab-shared-s0.095": ("shared", 0.095, 4000),
     "slab-shared-s0.07": ("shared", 0.07, 4000),
+    "slab-shared-s0.078": ("shared", 0.078, 4000),
 }
 
 
