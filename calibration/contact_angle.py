@@ -57,6 +57,9 @@ CASES = {
                                                       "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
     "R2-const-t1-down-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.06 0.05 0.04 0.03 0.02 0.01 0.005",
                                                         "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
+    # a wall lattice of twice the fluid density (spacing 0.233 h instead of 0.294 h), constant rho 39.2
+    "R2-const-t1-dense-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
+                                                           "sigma": 0.25, "wall_density": 78.4}),
     # is a 2 h wall tight where the 1 h wall let particles in (s_ff = 0.078, s_sf = 0.08)?
     "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
                                                      "sigma": 0.25}),
@@ -65,8 +68,15 @@ DEFAULTS = {"s": 0.05, "sigma": 0.32, "eq": 300, "ramp": 1500, "settle": 1500, "
             "mu": 1.0}
 
 
-def make_scene(work: Path, radius: float, box: float, thickness: float) -> Path:
+def make_scene(work: Path, radius: float, box: float, thickness: float, wall_density=None) -> Path:
     work.mkdir(parents=True, exist_ok=True)
+    if wall_density is not None:  # a wall denser than the fluid: the toolkit's API (the CLI sets one density)
+        from pfsph import scene
+
+        wall = scene.flat_wall(box, box, thickness=thickness, density=wall_density, lz=thickness + 2 * radius + 4)
+        drop = scene.droplet(radius=radius, placement="lattice")
+        scene.place_droplet(wall, drop, gap=0.5).write(work / "sessile.data")
+        return work / "sessile.data"
     pfsph = Path(sys.executable).with_name("pfsph")
     cmd = [str(pfsph), "scene", "droplet", "--radius", str(radius), "--wall", "flat", "--box", str(box), str(box),
            "--lz", str(thickness + 2 * radius + 4), "--wall-thickness", str(thickness), "--gap", "0.5",
@@ -109,7 +119,8 @@ def run_case(name: str) -> None:
     variables = dict(DEFAULTS)
     variables.update(extra)
     work = RUNS / TABLE / name
-    data = make_scene(work, radius, box, thickness)
+    wall_density = variables.pop("wall_density", None)
+    data = make_scene(work, radius, box, thickness, wall_density)
     variables["data"] = data.name
     stages = variables["slist"].split()
     steps_run = None
@@ -142,7 +153,7 @@ def run_case(name: str) -> None:
                "wall": variables["wall"], "direction": "down" if stages == sorted(stages, key=float, reverse=True)
                else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": steps_run,
                "hold": variables["hold"], "maxchunks": variables["maxchunks"], "stage_end_step": chunks.get(s, ""),
-               "mu": variables["mu"], "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
+               "mu": variables["mu"], "wall_density": wall_density or 39.2, "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"
         if status != "ok" and not dump.is_file():
             row["status"] = status
