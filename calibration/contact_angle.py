@@ -60,6 +60,11 @@ CASES = {
     # a wall lattice of twice the fluid density (spacing 0.233 h instead of 0.294 h), constant rho 39.2
     "R2-const-t1-dense-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
                                                            "sigma": 0.25, "wall_density": 78.4}),
+    # a wall held above the fluid density has P_wall > 0: does its pressure keep the fluid out?
+    "R2-const45-t1-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 45.0, "slist": "0.08 0.05 0.03",
+                                                       "s": 0.078, "sigma": 0.25}),
+    "R2-const42-t1-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 42.0, "slist": "0.08 0.05 0.03",
+                                                       "s": 0.078, "sigma": 0.25}),
     # is a 2 h wall tight where the 1 h wall let particles in (s_ff = 0.078, s_sf = 0.08)?
     "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
                                                      "sigma": 0.25}),
@@ -153,7 +158,8 @@ def run_case(name: str) -> None:
                "wall": variables["wall"], "direction": "down" if stages == sorted(stages, key=float, reverse=True)
                else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": steps_run,
                "hold": variables["hold"], "maxchunks": variables["maxchunks"], "stage_end_step": chunks.get(s, ""),
-               "mu": variables["mu"], "wall_density": wall_density or 39.2, "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
+               "mu": variables["mu"], "wall_density": wall_density or 39.2,
+               "rhowall": variables.get("rhowall", 39.2), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"
         if status != "ok" and not dump.is_file():
             row["status"] = status
