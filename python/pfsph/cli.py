@@ -245,8 +245,10 @@ def build_parser():
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--radius", type=float, help="drop radius R, h")
     g.add_argument("--particles", type=int, help="number of drop particles (radius follows from density)")
-    p.add_argument("--placement", choices=["random", "lattice"], default="random",
-                   help="random positions (the paper's start) or an fcc lattice")
+    p.add_argument("--placement", choices=["random", "lattice"], default="lattice",
+                   help="an fcc lattice (default) or random positions, the paper's start: random "
+                        "ones must be relaxed first (relax-deck), since their local densities "
+                        "exceed the van der Waals EOS singularity")
     p.add_argument("--gap", type=float, default=0.0, help="height of the drop above its resting position, h")
     _add_scene_common(p, "flat")
     p.set_defaults(func=_cmd_scene_droplet)
