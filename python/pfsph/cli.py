@@ -20,31 +20,17 @@ import csv
 import json
 import sys
 
-import numpy as np
 
 from .errors import PfsphError
+from .scene import jsonable
 
 EPILOG = """Model units: h = m = 1 (kernel support and particle mass); number density 39.2 per h^3.
 Particle types: 1 = fluid, 2 = wall. Gravity of an inclined wall points along +x (eq. 23).
 See docs/toolkit.md for a walk-through."""
 
 
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj
-
-
 def _emit(args, summary, rows=None):
-    text = json.dumps(_jsonable(summary), indent=2, sort_keys=True)
+    text = json.dumps(jsonable(summary), indent=2, sort_keys=True)
     if getattr(args, "json", None):
         with open(args.json, "w", encoding="utf-8") as fh:
             fh.write(text + "\n")
@@ -55,7 +41,7 @@ def _emit(args, summary, rows=None):
             writer = csv.DictWriter(fh, fieldnames=list(rows[0].keys()) if rows else ["frame"])
             writer.writeheader()
             for row in rows:
-                writer.writerow(_jsonable(row))
+                writer.writerow(jsonable(row))
 
 
 # ----------------------------------------------------------------------------- scenes

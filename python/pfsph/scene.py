@@ -125,7 +125,7 @@ class Scene:
             "types": {"1": "fluid", "2": "wall"},
         }
         doc.update(self.metadata)
-        return _jsonable(doc)
+        return jsonable(doc)
 
     def write(self, path, title=None):
         """Write the LAMMPS data file (``atom_style atomic``) and its JSON metadata.
@@ -187,15 +187,18 @@ class Scene:
         return path, json_path
 
 
-def _jsonable(obj):
+def jsonable(obj):
+    """``obj`` with numpy values turned into plain Python ones and non-finite floats into None."""
     if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
+        return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
+        return [jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
+        return jsonable(obj.tolist())
     if isinstance(obj, np.generic):
-        return obj.item()
+        return jsonable(obj.item())
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
     return obj
 
 
