@@ -74,6 +74,10 @@ CASES = {
                                                      "slist": "0.04 0.06 0.08 0.10 0.12", "s": 0.078, "sigma": 0.25}),
     "R2.5-const41-t1-up-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant", "rhowall": 41.0,
                                                        "slist": "0.04 0.06 0.08 0.10 0.12", "s": 0.078, "sigma": 0.25}),
+    "R2-const41-t1-up-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0,
+                                                          "slist": "0.12 0.15 0.18 0.22", "s": 0.078, "sigma": 0.25}),
+    "R2-const41-t1-up-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0, "slist": "0.04 0.08 0.12",
+                                                        "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
     # is a 2 h wall tight where the 1 h wall let particles in (s_ff = 0.078, s_sf = 0.08)?
     "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
                                                      "sigma": 0.25}),
