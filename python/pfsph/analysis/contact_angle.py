@@ -381,12 +381,8 @@ class ContactAngle(AnalysisBase):
 
     def __init__(self, universe, fluid_type=FLUID, wall_type=WALL, verbose=False, **options):
         super().__init__(universe.trajectory, verbose=verbose)
-        self._fluid = universe.select_atoms(f"type {fluid_type}")
-        self._wall = universe.select_atoms(f"type {wall_type}")
-        if self._fluid.n_atoms == 0:
-            raise ParameterError(f"no atoms of fluid type {fluid_type} in the trajectory")
-        if self._wall.n_atoms == 0:
-            raise ParameterError(f"no atoms of wall type {wall_type} in the trajectory")
+        self._fluid = dropmod.select_type(universe, fluid_type, "fluid")
+        self._wall = dropmod.select_type(universe, wall_type, "wall")
         self._options = options
 
     def _prepare(self):

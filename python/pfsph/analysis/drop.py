@@ -8,7 +8,15 @@ import numpy as np
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from ..errors import DropNotOnWallError, EmptyClusterError
+from ..errors import DropNotOnWallError, EmptyClusterError, ParameterError
+
+
+def select_type(universe, atom_type, role):
+    """Atoms of one type, or ParameterError naming the role ("fluid", "wall") if there are none."""
+    atoms = universe.select_atoms(f"type {atom_type}")
+    if atoms.n_atoms == 0:
+        raise ParameterError(f"no atoms of {role} type {atom_type} in the trajectory")
+    return atoms
 
 
 def _tree(points, lengths):

@@ -52,12 +52,8 @@ class FilmAnalysis(AnalysisBase):
     def __init__(self, universe, density=PAPER_DENSITY, cell=1.0, film_height=1.0, max_height=1.5,
                  cluster_cutoff=0.6, fluid_type=FLUID, wall_type=WALL, verbose=False):
         super().__init__(universe.trajectory, verbose=verbose)
-        self._fluid = universe.select_atoms(f"type {fluid_type}")
-        self._wall = universe.select_atoms(f"type {wall_type}")
-        if self._fluid.n_atoms == 0:
-            raise ParameterError(f"no atoms of fluid type {fluid_type} in the trajectory")
-        if self._wall.n_atoms == 0:
-            raise ParameterError(f"film analysis needs wall atoms (type {wall_type}); none found")
+        self._fluid = dropmod.select_type(universe, fluid_type, "fluid")
+        self._wall = dropmod.select_type(universe, wall_type, "wall")
         for name, v in (("density", density), ("cell", cell), ("film_height", film_height),
                         ("max_height", max_height)):
             if not v > 0:

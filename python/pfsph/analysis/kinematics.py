@@ -88,10 +88,8 @@ class DropKinematics(AnalysisBase):
     def __init__(self, universe, window=None, times=None, downhill_deg=0.0, cluster_cutoff=0.6, film_height=1.0,
                  fluid_type=FLUID, wall_type=WALL, verbose=False):
         super().__init__(universe.trajectory, verbose=verbose)
-        self._fluid = universe.select_atoms(f"type {fluid_type}")
+        self._fluid = dropmod.select_type(universe, fluid_type, "fluid")
         self._wall = universe.select_atoms(f"type {wall_type}")
-        if self._fluid.n_atoms == 0:
-            raise ParameterError(f"no atoms of fluid type {fluid_type} in the trajectory")
         self._window = window
         self._times_in = times
         self._dir = np.array([np.cos(np.radians(downhill_deg)), np.sin(np.radians(downhill_deg))])

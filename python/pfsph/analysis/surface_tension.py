@@ -117,9 +117,7 @@ class SurfaceTension(AnalysisBase):
     def __init__(self, universe, radius=None, density=PAPER_DENSITY, h=1.0, mass=1.0, cluster_cutoff=0.6,
                  fluid_type=FLUID, verbose=False):
         super().__init__(universe.trajectory, verbose=verbose)
-        self._fluid = universe.select_atoms(f"type {fluid_type}")
-        if self._fluid.n_atoms == 0:
-            raise ParameterError(f"no atoms of fluid type {fluid_type} in the trajectory")
+        self._fluid = dropmod.select_type(universe, fluid_type, "fluid")
         missing = [c for c in STRESS_COLUMNS if c not in universe.trajectory.ts.data]
         if missing:
             raise DumpError(
