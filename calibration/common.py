@@ -9,6 +9,7 @@ calibration resumes where it stopped.  Run folders (dumps, logs) go to
 from __future__ import annotations
 
 import csv
+import fcntl
 import os
 import time
 from pathlib import Path
@@ -42,8 +43,18 @@ def done(table: str, name: str) -> bool:
 
 
 def append_row(table: str, row: dict) -> None:
-    """Append ``row`` to the table, widening the header if the row has new keys."""
+    """Append ``row`` to the table, widening the header if the row has new keys.
+
+    Drivers may run side by side: an exclusive lock on ``docs/results/.<table>.lock`` keeps their read-modify-write
+    of the table from losing rows.
+    """
     RESULTS.mkdir(parents=True, exist_ok=True)
+    with open(RESULTS / f".{table}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        _append_locked(table, row)
+
+
+def _append_locked(table: str, row: dict) -> None:
     path = RESULTS / f"{table}.csv"
     rows = load_table(table)
     keys = list(rows[0].keys()) if rows else []

@@ -78,6 +78,32 @@ CASES = {
                                                           "slist": "0.12 0.15 0.18 0.22", "s": 0.078, "sigma": 0.25}),
     "R2-const41-t1-up-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0, "slist": "0.04 0.08 0.12",
                                                         "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
+    # held longer and to a tighter test: chunks of 1000 steps until the centre-of-mass height moves < 0.002 h
+    # (at most 12 chunks), both directions, the plain wall (tight up to s_sf = 0.06) and the over-dense wall 41
+    "R2-const-t1-up-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.04 0.05 0.06",
+                                                       "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
+                                                       "sigma": 0.25}),
+    "R2-const-t1-down-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.06 0.05 0.04 0.03 0.02 0.01 0.005",
+                                                         "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
+                                                         "sigma": 0.25}),
+    "R2-const41-t1-up-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0,
+                                                         "slist": "0.02 0.04 0.06 0.08 0.10 0.12", "hold": 1000,
+                                                         "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
+    "R2-const41-t1-down-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0,
+                                                           "slist": "0.12 0.10 0.08 0.06 0.04 0.02", "hold": 1000,
+                                                           "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
+    # the second resolution of the calibrated set (R = 2.5 h), and the paper's s_ff = 0.05 at Bo = 1 with its
+    # slab sigma (0.131), both held to the tighter test
+    "R2.5-const-t1-up-st2-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.04 0.05 0.06",
+                                                         "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
+                                                         "sigma": 0.25}),
+    "R2.5-const-t1-down-st2-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant",
+                                                           "slist": "0.06 0.05 0.04 0.03 0.02 0.01 0.005", "hold": 1000,
+                                                           "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
+    "R2-const-t1-up-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP, "hold": 1000, "maxchunks": 12,
+                                                  "tol": 0.002, "sigma": 0.131}),
+    "R2-const-t1-down-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN, "hold": 1000, "maxchunks": 12,
+                                                    "tol": 0.002, "sigma": 0.131}),
     # is a 2 h wall tight where the 1 h wall let particles in (s_ff = 0.078, s_sf = 0.08)?
     "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
                                                      "sigma": 0.25}),
@@ -170,7 +196,7 @@ def run_case(name: str) -> None:
         row = {"name": f"{name}@{s}", "case": name, "R": radius, "box": box, "wall_thickness": thickness,
                "wall": variables["wall"], "direction": "down" if stages == sorted(stages, key=float, reverse=True)
                else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": steps_run,
-               "hold": variables["hold"], "maxchunks": variables["maxchunks"], "stage_end_step": chunks.get(s, ""),
+               "hold": variables["hold"], "maxchunks": variables["maxchunks"], "tol": variables["tol"], "stage_end_step": chunks.get(s, ""),
                "mu": variables["mu"], "wall_density": wall_density or 39.2,
                "rhowall": variables.get("rhowall", 39.2), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"

@@ -42,33 +42,47 @@ def sigma_section(plt):
               f"{f(r['dP']):.3f} ± {f(r['dP_std']):.3f} | {f(r['sigma']):.3f} ± {f(r['sigma_std']):.3f} | "
               f"{f(r['sigma_rv15']):.3f} ± {f(r['sigma_std_rv15']):.3f} | {f(r['n_interior']):.1f} | "
               f"{f(r['n_shell_peak']):.1f} ({f(r['r_shell_peak']):.2f}) | {f(r['wall_s']):.0f} |")
+    # slope fits of dP against 1/R per series of drops: (series suffix, label, smallest radius used)
+    series = (("-shared-lattice-mu3", "mu3 s_ff=0.05", 0.0),
+              ("-shared-lattice-eq30-s0.05", "eq30 s_ff=0.05", 0.0),
+              ("-shared-lattice-eq30-s0.05", "eq30 s_ff=0.05 R>=3", 3.0),
+              ("-shared-lattice-eq30-s0.078", "eq30 s_ff=0.078", 0.0),
+              ("-shared-lattice-eq30-s0.078", "eq30 s_ff=0.078 R>=3", 3.0))
     fits = {}
-    for label, key in (("R-h", ""), ("R-1.5h", "_rv15")):
-        sel = [r for r in rows if r["name"].endswith("-shared-lattice-mu3")]
-        if len(sel) < 3:
-            continue
-        radii = [f(r["radius" + key]) for r in sel]
-        dps = [f(r["dP" + key]) for r in sel]
-        fit = sigma_from_drops(radii, dps)
-        fits[label] = (radii, dps, fit)
-        print(f"\nslope fit ({label}, {len(sel)} drops): sigma = {fit['sigma']:.3f} ± {fit['sigma_err']:.3f}, "
-              f"intercept = {fit['intercept']:.3f} ± {fit['intercept_err']:.3f}, r^2 = {fit['r_squared']:.3f}")
-        fit_row = {"name": f"slope-{label}", "r_v": label, "n_drops": fit["n"], **fit}
-        if not any(x["name"] == fit_row["name"] for x in load_table("sigma_fit")):
-            append_row("sigma_fit", fit_row)
-    if fits:
-        fig, ax = plt.subplots(figsize=(5, 4))
-        for label, (radii, dps, fit) in fits.items():
-            x = 1 / np.asarray(radii)
-            ax.plot(x, dps, "o", label=f"r_v = {label}")
-            xx = np.linspace(0, x.max() * 1.1, 10)
-            ax.plot(xx, fit["intercept"] + 2 * fit["sigma"] * xx, "-",
-                    label=f"sigma = {fit['sigma']:.3f}, intercept {fit['intercept']:.3f}")
-        xx = np.linspace(0, ax.get_xlim()[1], 10)
-        ax.plot(xx, 2 * PAPER_SIGMA * xx, "k--", label="2 x 0.25 / R (paper)")
-        ax.set_xlabel("1/R (1/h)")
-        ax.set_ylabel("Delta P (virial, eq. 25)")
-        ax.legend(fontsize=7)
+    for suffix, name, rmin in series:
+        sel = [r for r in rows if r["name"].endswith(suffix) and f(r["R_set"]) >= rmin]
+        for label, key in (("R-h", ""), ("R-1.5h", "_rv15")):
+            if len(sel) < 3:
+                continue
+            radii = [f(r["radius" + key]) for r in sel]
+            dps = [f(r["dP" + key]) for r in sel]
+            fit = sigma_from_drops(radii, dps)
+            fits[(name, label)] = (radii, dps, fit)
+            print(f"\nslope fit ({name}, r_v = {label}, {len(sel)} drops, R = {min(radii):.1f}-{max(radii):.1f}): "
+                  f"sigma = {fit['sigma']:.3f} ± {fit['sigma_err']:.3f}, "
+                  f"intercept = {fit['intercept']:.3f} ± {fit['intercept_err']:.3f}, r^2 = {fit['r_squared']:.3f}")
+            # the first series keeps its historical row names
+            row_name = f"slope-{label}" if suffix == "-shared-lattice-mu3" else f"slope-{name.replace(' ', '-')}-{label}"
+            fit_row = {"name": row_name, "series": name, "r_v": label, "n_drops": fit["n"], **fit}
+            if not any(x["name"] == fit_row["name"] for x in load_table("sigma_fit")):
+                append_row("sigma_fit", fit_row)
+    panels = [n for n in ("eq30 s_ff=0.078", "eq30 s_ff=0.05", "mu3 s_ff=0.05") if (n, "R-h") in fits]
+    if panels:
+        fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), squeeze=False)
+        for ax, name in zip(axes[0], panels):
+            for label in ("R-h", "R-1.5h"):
+                radii, dps, fit = fits[(name, label)]
+                x = 1 / np.asarray(radii)
+                ax.plot(x, dps, "o", label=f"r_v = {label}")
+                xx = np.linspace(0, x.max() * 1.1, 10)
+                ax.plot(xx, fit["intercept"] + 2 * fit["sigma"] * xx, "-",
+                        label=f"sigma = {fit['sigma']:.3f}, intercept {fit['intercept']:.3f}")
+            xx = np.linspace(0, ax.get_xlim()[1], 10)
+            ax.plot(xx, 2 * PAPER_SIGMA * xx, "k--", label="2 x 0.25 / R (paper)")
+            ax.set_title(name, fontsize=9)
+            ax.set_xlabel("1/R (1/h)")
+            ax.set_ylabel("Delta P (virial, eq. 25)")
+            ax.legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(FIGURES / "calibration_laplace.png", dpi=120)
     prof = defaultdict(list)
@@ -147,17 +161,22 @@ def angle_section(plt):
 
 def speed_section(plt):
     sig = [r for r in load_table("sigma") if r.get("status") == "ok" and r["cohesion"] == "shared"
-           and f(r["s_ff"]) == 0.05]
+           and r.get("eos", "vdw") in ("", "vdw")]
     ang = [r for r in load_table("contact_angle") if r.get("status") == "ok"]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
     ax = axes[0]
-    ref = 0.131  # planar slab at s_ff = 0.05 (sigma_slab.csv)
-    for key, marker, lab in (("sigma", "o", "r_v = R - h"), ("sigma_rv15", "s", "r_v = R - 1.5h")):
-        x = [f(r["wall_s"]) for r in sig]
-        y = [abs(f(r[key]) - ref) / ref * 100 for r in sig]
-        ax.plot(x, y, marker, label=lab)
-        for r, xx, yy in zip(sig, x, y):
-            ax.annotate(f"R={f(r['R_set']):g},mu={r.get('mu') or 1}", (xx, yy), fontsize=5)
+    slab = {0.05: 0.131, 0.078: 0.253}  # planar slabs (sigma_slab.csv)
+    for s_ff, colour in ((0.05, "C0"), (0.078, "C3")):
+        sel = [r for r in sig if f(r["s_ff"]) == s_ff]
+        ref = slab[s_ff]
+        for key, marker, lab in (("sigma", "o", "r_v = R - h"), ("sigma_rv15", "s", "r_v = R - 1.5h")):
+            x = [f(r["wall_s"]) for r in sel]
+            y = [abs(f(r[key]) - ref) / ref * 100 for r in sel]
+            ax.plot(x, y, marker, color=colour, mfc="none" if key == "sigma" else colour,
+                    label=f"s_ff = {s_ff}, {lab}")
+            for r, xx, yy in zip(sel, x, y):
+                tag = "eq" if f(r.get("equil")) > 0 else f"mu{r.get('mu') or 1}"
+                ax.annotate(f"R={f(r['R_set']):g},{tag}", (xx, yy), fontsize=5)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("wall time per run (s, 1 loaded core)")

@@ -26,6 +26,8 @@ from common import DENSITY, INPUTS, RESULTS, RUNS, SCALE, Timer, append_row, cor
 
 TABLE = "sigma"
 
+EQ30 = {"equil": 1000, "mueq": 30.0}
+
 # name: (R, cohesion, s_ff, start, steps[, mu (default 1)[, extra deck variables]]); dumps every 100 steps (first cases: steps/20)
 CASES = {
     "R2.0-shared-lattice": (2.0, "shared", 0.05, "lattice", 3000),
@@ -48,6 +50,20 @@ CASES = {
     "R2.5-shared-random-mu3": (2.5, "shared", 0.05, "random", 4000, 3.0),
     "R2.5-shared-linear-mu3": (2.5, "shared", 0.05, "lattice", 4000, 3.0, {"eos": "linear"}),
     "R3.0-shared-random-mu3": (3.0, "shared", 0.05, "random", 4000, 3.0),
+    # equilibrated at mu = 30 for 1000 steps (not measured), then 2000 measured steps at mu = 3:
+    # the calibrated s_ff = 0.078 and the paper's 0.05, R = 2 ... 6 h
+    "R2.0-shared-lattice-eq30-s0.078": (2.0, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
+    "R2.5-shared-lattice-eq30-s0.078": (2.5, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
+    "R3.0-shared-lattice-eq30-s0.078": (3.0, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
+    "R4.0-shared-lattice-eq30-s0.078": (4.0, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
+    "R5.0-shared-lattice-eq30-s0.078": (5.0, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
+    "R6.0-shared-lattice-eq30-s0.078": (6.0, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
+    "R2.0-shared-lattice-eq30-s0.05": (2.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
+    "R2.5-shared-lattice-eq30-s0.05": (2.5, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
+    "R3.0-shared-lattice-eq30-s0.05": (3.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
+    "R4.0-shared-lattice-eq30-s0.05": (4.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
+    "R5.0-shared-lattice-eq30-s0.05": (5.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
+    "R6.0-shared-lattice-eq30-s0.05": (6.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
 }
 
 
@@ -131,10 +147,10 @@ def run_case(name: str) -> None:
     if start == "random":
         data = str(relaxed_drop(work / "relax", radius).relative_to(work))
     every = 100
-    variables = {"R": radius, "s": s, "cohesion": cohesion, "steps": steps, "every": every,
+    variables = {"R": radius, "s": s, "cohesion": cohesion, "steps": steps, "every": every, "equil": 0,
                  "scale": SCALE, "dump": "drop.dump", "data": data, "start": "data" if start == "random" else "lattice", "mu": mu, **extra}
     row = {"name": name, "R_set": radius, "cohesion": cohesion, "s_ff": s, "start": start, "steps": steps, "mu": mu, "every": every,
-           "eos": extra.get("eos", "vdw"),
+           "eos": extra.get("eos", "vdw"), "equil": extra.get("equil", 0), "mueq": extra.get("mueq", ""),
            "cores": cores()}
     work.mkdir(parents=True, exist_ok=True)
     deck = work / "surface_tension.lmp"  # a snapshot of the deck as run

@@ -30,9 +30,11 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 INPUTS = REPO / "inputs"
 
-#: calibrated band of the slab sigma at s_ff = 0.05 (docs/calibration.md section 3: 0.131 +- 0.003;
-#: the mean field of the cohesion force gives 0.129; s_ff = 0.035 gives 0.008 and s_ff = 0.095 gives 0.325)
-SIGMA_BAND = (0.10, 0.17)
+#: calibrated bands of the slab sigma (docs/calibration.md section 3): the calibrated s_ff = 0.078 gives
+#: 0.253 +- 0.003 (5566 particles; this thinner, shorter slab reads 0.255), the target is the paper's
+#: 0.25 +- 10 %; the paper's s_ff = 0.05 gives 0.131 +- 0.003 (mean field of the cohesion force 0.129;
+#: this slab reads 0.130).  s_ff = 0.035 gives 0.008 and s_ff = 0.095 gives 0.325.
+SIGMA_BANDS = {0.078: (0.225, 0.275), 0.05: (0.10, 0.17)}
 
 
 @pytest.fixture(scope="module")
@@ -64,15 +66,17 @@ def sessile(tmp_path_factory):
     return angles
 
 
-def test_sigma_in_calibrated_band(tmp_path):
+@pytest.mark.parametrize("s_ff", sorted(SIGMA_BANDS))
+def test_sigma_in_calibrated_band(tmp_path, s_ff):
     from pfsph.dumpio import read_log
     from pfsph.run import run_deck
 
     run_deck(INPUTS / "surface_tension_slab.lmp", tmp_path, timeout=200,
-             variables={"cells": 7, "steps": 3000, "every": 100})
+             variables={"cells": 7, "steps": 3000, "every": 100, "s": s_ff})
     thermo = read_log(tmp_path / "log.lammps")[-1]
     sigma = float(np.mean(thermo["v_sigma"][-11:]))  # last 1000 steps
-    assert SIGMA_BAND[0] <= sigma <= SIGMA_BAND[1], f"slab sigma = {sigma:.3f} left the calibrated band {SIGMA_BAND}"
+    lo, hi = SIGMA_BANDS[s_ff]
+    assert lo <= sigma <= hi, f"slab sigma = {sigma:.3f} at s_ff = {s_ff} left its calibrated band ({lo}, {hi})"
 
 
 def test_free_drop_laplace_pressure_positive(tmp_path):

@@ -80,7 +80,9 @@ def draw(dump: Path, out: Path) -> Path:
 def free_drop_main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pfsph.demo --free-drop", description="free drop relaxing under surface tension")
     parser.add_argument("--radius", type=float, default=2.5, help="drop radius in h (default 2.5)")
-    parser.add_argument("--steps", type=int, default=3000, help="time steps (default 3000)")
+    parser.add_argument("--steps", type=int, default=3000, help="measured time steps (default 3000)")
+    parser.add_argument("--equil", type=int, default=1000,
+                        help="equilibration steps at viscosity 30 before the measured run (default 1000)")
     parser.add_argument("--s", type=float, default=0.05, help="fluid-fluid strength s_ff (default 0.05)")
     parser.add_argument("--np", dest="nprocs", type=int, default=1, help="MPI ranks (default 1)")
     parser.add_argument("--out", type=Path, default=Path("demo-output"), help="output folder")
@@ -89,14 +91,16 @@ def free_drop_main(argv=None) -> int:
         parser.error(f"--radius {args.radius} h is too small: r_v = R - h must hold particles")
     if args.steps < 200:
         parser.error(f"--steps {args.steps} is too few to relax the drop")
+    if args.equil < 0:
+        parser.error(f"--equil {args.equil} must not be negative")
 
     deck = find_deck("surface_tension.lmp")
     every = max(args.steps // 10, 1)
-    print(f"pfsph demo: free drop, R = {args.radius} h, s_ff = {args.s}, {args.steps} steps "
+    print(f"pfsph demo: free drop, R = {args.radius} h, s_ff = {args.s}, {args.equil} + {args.steps} steps "
           f"on {args.nprocs} rank(s); output in {args.out}/")
     t0 = time.perf_counter()
-    run = run_deck(deck, args.out, nprocs=args.nprocs, total_steps=args.steps, progress=True,
-                   variables={"R": args.radius, "s": args.s, "steps": args.steps, "every": every,
+    run = run_deck(deck, args.out, nprocs=args.nprocs, total_steps=args.equil + args.steps, progress=True,
+                   variables={"R": args.radius, "s": args.s, "steps": args.steps, "equil": args.equil, "every": every,
                               "dump": "drop.dump"})
     wall = time.perf_counter() - t0
     result = analyse(args.out / "drop.dump")
