@@ -2,20 +2,25 @@
 
 Small drops and short runs of the shipped decks, one core:
 
-* a thin planar slab (inputs/surface_tension_slab.lmp, 1470 particles,
-  s_ff = 0.05, cohesion shared): the surface tension from the pressure tensor,
-  sigma = (Lz/2)(P_zz - (P_xx + P_yy)/2), stays in its calibrated band (the
-  calibration's reference value is 0.131 for the 5566-particle slab; this
-  thinner, shorter run reads 0.13-0.14), and the Laplace pressure of a small
-  free drop stays positive;
+* a thin planar slab (inputs/surface_tension_slab.lmp, 1470 particles, cohesion shared):
+  the surface tension from the pressure tensor, sigma = (Lz/2)(P_zz - (P_xx + P_yy)/2),
+  stays in its calibrated band at the calibrated s_ff = 0.078 (0.25 +- 10 %) and at the
+  paper's s_ff = 0.05 (0.131 in the calibration; this thinner, shorter slab reads 0.130);
+* a free drop of R = 2.5 h at s_ff = 0.078 (inputs/surface_tension.lmp, equilibrated at
+  mu = 30): sigma = R dP / 2 from the virial inside r_v = R - 1.5 h stays within 15 % of
+  0.25 (the calibration reads 0.236 for this drop, 0.27-0.28 for R = 3-6 h);
 * a sessile drop of R = 2 h on a 12 x 12 h, 1 h thick wall with constant wall density
-  (inputs/sessile_drop.lmp, s_ff = 0.05) taken through s_sf = 0.001, 0.01, 0.03, 0.05
-  in increasing order (each angle approached from above, as the drop spreads;
-  the first, weak stage lets the drop land without overshooting): the
-  contact angle decreases with s_sf, is above 90 deg at s_sf = 0.01 and below
-  90 deg at s_sf = 0.03.  These are the paper's statements (110 deg at 0.01,
-  60 deg at 0.03); the model's full mapping, its hysteresis window and why
-  only these statements are tested are in docs/calibration.md.
+  (inputs/sessile_drop.lmp), s_sf increasing from stage to stage (each angle approached from
+  above, as the drop spreads):
+  - at the paper's s_ff = 0.05, s_sf = 0.001, 0.01, 0.03, 0.05 (the first, weak stage lets
+    the drop land without overshooting): the contact angle decreases with s_sf, is above
+    90 deg at s_sf = 0.01 and below 90 deg at s_sf = 0.03 -- the paper's statements
+    (110 deg at 0.01, 60 deg at 0.03);
+  - at the calibrated s_ff = 0.078, Bo = 1, s_sf = 0.01, 0.03, 0.06: the angle decreases,
+    is above 90 deg at 0.01 and below at 0.06 -- the s_sf that the calibration maps onto
+    the paper's 110 and 60 deg.
+  The model's full mapping, its hysteresis window and why only these statements are
+  tested are in docs/calibration.md.
 
 The long calibration runs are scripts (calibration/), not tests.
 """
@@ -37,26 +42,21 @@ INPUTS = REPO / "inputs"
 SIGMA_BANDS = {0.078: (0.225, 0.275), 0.05: (0.10, 0.17)}
 
 
-@pytest.fixture(scope="module")
-def sessile(tmp_path_factory):
+def _sessile_angles(work, s_ff, sigma_for_g, stages, hold):
+    """Run inputs/sessile_drop.lmp through ``stages`` (increasing s_sf) and return {s_sf: (cap, sections)}."""
     from pfsph import scene
     from pfsph.analysis.contact_angle import ContactAngle
     from pfsph.dumpio import open_dump
     from pfsph.run import run_deck
 
-    work = tmp_path_factory.mktemp("sessile")
     wall = scene.flat_wall(12.0, 12.0, thickness=1.0, lz=10.0)
     drop = scene.droplet(radius=2.0, placement="lattice")
     scene.place_droplet(wall, drop, gap=0.5).write(work / "sessile.data")
-    stages = ("0.001", "0.01", "0.03", "0.05")
     run_deck(INPUTS / "sessile_drop.lmp", work, timeout=300,
              variables={"data": "sessile.data", "slist": " ".join(stages), "wall": "constant", "eq": 100,
-                        "ramp": 1000, "settle": 1000, "hold": 600, "every": 100, "s": 0.05,
-                        # g chosen for sigma = 0.35 (Bo = 2.7 with the slab sigma 0.131): a stronger pull lands the
-                        # drop within the ramp; with Bo = 1 it is still spreading at the end of these short stages
-                        "sigma": 0.35})
+                        "ramp": 1000, "settle": 1000, "hold": hold, "every": 100, "s": s_ff, "sigma": sigma_for_g})
     angles = {}
-    for s in stages[1:]:
+    for s in stages:
         u = open_dump(work / f"sessile.s{s}.dump")
         n = u.trajectory.n_frames
         res = ContactAngle(u).run(start=n // 2).results
@@ -64,6 +64,28 @@ def sessile(tmp_path_factory):
         top = u.select_atoms("type 2").positions[:, 2].max()
         assert np.count_nonzero(u.select_atoms("type 1").positions[:, 2] < top) <= 10, f"fluid leaked at s_sf={s}"
     return angles
+
+
+@pytest.fixture(scope="module")
+def sessile(tmp_path_factory):
+    """The paper's s_ff = 0.05; the weak first stage lands the drop without overshooting.
+
+    g is chosen for sigma = 0.35 (Bo = 2.7 with the slab sigma 0.131): a stronger pull lands the drop within
+    the ramp; with Bo = 1 it is still spreading at the end of these short stages.
+    """
+    angles = _sessile_angles(tmp_path_factory.mktemp("sessile"), 0.05, 0.35, ("0.001", "0.01", "0.03", "0.05"), 600)
+    angles.pop(0.001)
+    return angles
+
+
+@pytest.fixture(scope="module")
+def sessile_calibrated(tmp_path_factory):
+    """The calibrated set: s_ff = 0.078 (sigma = 0.25), Bo = 1, s_sf = 0.01, 0.03, 0.06 held 1000 steps each.
+
+    docs/calibration.md section 4 maps the paper's 110 deg onto s_sf = 0.01 and its 60 deg onto 0.06 (held until
+    stationary: 114 and 66 deg advancing); these short stages read about 102, 97 and 77 deg (cap fit).
+    """
+    return _sessile_angles(tmp_path_factory.mktemp("sessile_cal"), 0.078, 0.25, ("0.01", "0.03", "0.06"), 1000)
 
 
 @pytest.mark.parametrize("s_ff", sorted(SIGMA_BANDS))
@@ -79,16 +101,19 @@ def test_sigma_in_calibrated_band(tmp_path, s_ff):
     assert lo <= sigma <= hi, f"slab sigma = {sigma:.3f} at s_ff = {s_ff} left its calibrated band ({lo}, {hi})"
 
 
-def test_free_drop_laplace_pressure_positive(tmp_path):
+def test_free_drop_sigma_near_calibrated_value(tmp_path):
     from pfsph.analysis.surface_tension import SurfaceTension
     from pfsph.dumpio import STRESS_COLUMNS, open_dump
     from pfsph.run import run_deck
 
     run_deck(INPUTS / "surface_tension.lmp", tmp_path, timeout=200,
-             variables={"R": 2.0, "steps": 1000, "every": 100, "mu": 3.0, "dump": "drop.dump"})
+             variables={"R": 2.5, "s": 0.078, "equil": 1000, "mueq": 30.0, "steps": 2000, "every": 100,
+                        "mu": 3.0, "dump": "drop.dump"})
     u = open_dump(tmp_path / "drop.dump", columns=STRESS_COLUMNS)
-    res = SurfaceTension(u).run(start=u.trajectory.n_frames // 2).results
+    res = SurfaceTension(u, h=1.5).run(start=u.trajectory.n_frames // 2).results
     assert float(np.mean(res.pressure)) > 0, "the Laplace pressure of a free drop must be positive"
+    sigma = float(np.mean(res.sigma))
+    assert 0.85 * 0.25 <= sigma <= 1.15 * 0.25, f"free-drop sigma (r_v = R - 1.5 h) = {sigma:.3f}, not 0.25 +- 15 %"
 
 
 def test_contact_angle_decreases_with_s_sf(sessile):
@@ -103,3 +128,16 @@ def test_contact_angle_hydrophobic_at_001_hydrophilic_at_003(sessile):
     cap_003, sec_003 = sessile[0.03]
     assert cap_001 > 90.0, f"theta0(0.01) = {cap_001:.1f} deg (cap fit; sections {sec_001:.1f}), not above 90"
     assert cap_003 < 90.0, f"theta0(0.03) = {cap_003:.1f} deg (cap fit; sections {sec_003:.1f}), not below 90"
+
+
+def test_calibrated_contact_angle_decreases_with_s_sf(sessile_calibrated):
+    th = [sessile_calibrated[s][0] for s in sorted(sessile_calibrated)]
+    assert th[0] > th[1] > th[2], f"theta0 (cap fit) does not decrease with s_sf: {sessile_calibrated}"
+
+
+def test_calibrated_contact_angle_hydrophobic_at_001_hydrophilic_at_006(sessile_calibrated):
+    """The calibrated s_sf of the paper's 110 deg (0.01) and 60 deg (0.06) lie on either side of 90 deg."""
+    cap_001, sec_001 = sessile_calibrated[0.01]
+    cap_006, sec_006 = sessile_calibrated[0.06]
+    assert cap_001 > 90.0, f"theta0(0.01) = {cap_001:.1f} deg (cap fit; sections {sec_001:.1f}), not above 90"
+    assert cap_006 < 90.0, f"theta0(0.06) = {cap_006:.1f} deg (cap fit; sections {sec_006:.1f}), not below 90"
