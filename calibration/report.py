@@ -49,6 +49,7 @@ def sigma_section(plt):
               ("-shared-lattice-eq30-s0.078", "eq30 s_ff=0.078", 0.0),
               ("-shared-lattice-eq30-s0.078", "eq30 s_ff=0.078 R>=3", 3.0))
     fits = {}
+    (RESULTS / "sigma_fit.csv").unlink(missing_ok=True)  # redrawn from sigma.csv on every report
     for suffix, name, rmin in series:
         sel = [r for r in rows if r["name"].endswith(suffix) and f(r["R_set"]) >= rmin]
         for label, key in (("R-h", ""), ("R-1.5h", "_rv15")):
@@ -64,8 +65,7 @@ def sigma_section(plt):
             # the first series keeps its historical row names
             row_name = f"slope-{label}" if suffix == "-shared-lattice-mu3" else f"slope-{name.replace(' ', '-')}-{label}"
             fit_row = {"name": row_name, "series": name, "r_v": label, "n_drops": fit["n"], **fit}
-            if not any(x["name"] == fit_row["name"] for x in load_table("sigma_fit")):
-                append_row("sigma_fit", fit_row)
+            append_row("sigma_fit", fit_row)
     panels = [n for n in ("eq30 s_ff=0.078", "eq30 s_ff=0.05", "mu3 s_ff=0.05") if (n, "R-h") in fits]
     if panels:
         fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), squeeze=False)
@@ -122,6 +122,49 @@ def sigma_section(plt):
         fig.savefig(FIGURES / "calibration_density_profile.png", dpi=120)
 
 
+#: advancing and receding runs of one parameter set, held to the tight stationarity test
+WINDOW_PAIRS = (("R2-const-t1-up-st2-sff0.078", "R2-const-t1-down-st2-sff0.078"),
+                ("R2.5-const-t1-up-st2-sff0.078", "R2.5-const-t1-down-st2-sff0.078"),
+                ("R2-const-t1-up-st2-bo1", "R2-const-t1-down-st2-bo1"),
+                ("R2-const41-t1-up-st2-sff0.078", "R2-const41-t1-down-st2-sff0.078"))
+
+
+def window(rows, up, down):
+    """[(s_sf, adv cap, adv sections, rec cap, rec sections, leaks)] where both branches have the s_sf."""
+    ok = {(r["case"], round(f(r["s_sf"]), 4)): r for r in rows if r.get("status") == "ok"}
+    out = []
+    for (case, s_sf), a in sorted(ok.items(), key=lambda kv: kv[0][1]):
+        if case != up or (down, s_sf) not in ok:
+            continue
+        d = ok[(down, s_sf)]
+        out.append((s_sf, f(a["theta_cap"]), f(a["theta_sec"]), f(d["theta_cap"]), f(d["theta_sec"]),
+                    max(int(f(a["leak_max"])), int(f(d["leak_max"])))))
+    return out
+
+
+def window_tables(rows):
+    for up, down in WINDOW_PAIRS:
+        w = window(rows, up, down)
+        if not w:
+            continue
+        print(f"\n### window: {up} / {down}")
+        print("| s_sf | advancing, cap / sections | receding, cap / sections | window (cap) | centre (cap) | leaks |")
+        print("|---|---|---|---|---|---|")
+        for s_sf, ac, asec, rc, rsec, leak in w:
+            print(f"| {s_sf:g} | {ac:.1f} / {asec:.1f} | {rc:.1f} / {rsec:.1f} | {abs(ac - rc):.1f} | "
+                  f"{0.5 * (ac + rc):.1f} | {leak} |")
+        s_sf = np.array([x[0] for x in w])
+        centre = np.array([0.5 * (x[1] + x[3]) for x in w])
+        for target in sorted(PAPER_THETA.values(), reverse=True):
+            k = np.nonzero((centre[:-1] - target) * (centre[1:] - target) <= 0)[0]
+            if len(k):
+                i = k[0]
+                x = s_sf[i] + (target - centre[i]) * (s_sf[i + 1] - s_sf[i]) / (centre[i + 1] - centre[i])
+                print(f"  paper's {target:.0f} deg -> s_sf = {x:.3f} (window centre, interpolated)")
+            else:
+                print(f"  paper's {target:.0f} deg -> not reached (centre {centre.min():.0f}-{centre.max():.0f} deg)")
+
+
 def angle_section(plt):
     rows = [r for r in load_table("contact_angle")]
     print("\n## contact angles")
@@ -131,13 +174,16 @@ def angle_section(plt):
         print(f"| {r['case']} | {r['s_sf']} | {f(r.get('theta_cap')):.1f} ± {f(r.get('theta_cap_std')):.1f} | "
               f"{f(r.get('theta_sec')):.1f} ± {f(r.get('theta_sec_std')):.1f} | {f(r.get('drift_cap')):+.1f} | "
               f"{r.get('leak_max')} | {r.get('status')} |")
+    window_tables(rows)
     panels = [
         ("s_ff = 0.05 (R = 2 and 2.5 h; g for sigma = 0.32)", ["R2-const-t1-up-st", "R2-const-t1-down-st", "R2-summed-t1-down",
                                   "R2-summed-t2-down", "R2.5-const-t1-up-st", "R2.5-const-t1-down-st"]),
         ("s_ff = 0.078 and 0.095 (sigma = 0.25 and 0.33), R = 2 h",
          ["R2-const-t1-up-st-sff0.078", "R2-const-t1-down-st-sff0.078", "R2-const-t1-up-st-sff0.095"]),
     ]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    panels.append(("calibrated: s_ff = 0.078, Bo = 1, held to the tight test (band: window)",
+                   [c for pair in WINDOW_PAIRS[:2] for c in pair]))
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.5), sharey=True)
     ks = sorted(PAPER_THETA)
     for ax, (title, cases) in zip(axes, panels):
         for case in cases:
@@ -150,6 +196,11 @@ def angle_section(plt):
             o = np.argsort(s)
             line, = ax.plot(s[o], th[o], "o-", label=f"{case} (cap)")
             ax.plot(s[o], ts[o], "x:", color=line.get_color(), label="  sections")
+        if cases is panels[-1][1]:  # shade the window between the advancing and receding branches
+            for up, down in WINDOW_PAIRS[:2]:
+                w = window(rows, up, down)
+                if w:
+                    ax.fill_between([x[0] for x in w], [x[1] for x in w], [x[3] for x in w], alpha=0.15)
         ax.errorbar(ks, [PAPER_THETA[k] for k in ks], yerr=5, fmt="ks", label="paper (Fig. 5, s_ff = 0.05)")
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("s_sf")

@@ -128,6 +128,26 @@ CALIBRATED_SIGMA = {0.035: 0.008, 0.05: 0.131, 0.07: 0.217, 0.078: 0.25, 0.095: 
 #: calibrated s_ff (sigma = 0.25) and the s_sf that gives about 60 deg with it (docs/calibration.md section 4)
 DEFAULT_S_FF = 0.078
 DEFAULT_S_SF = 0.06
+#: static contact angles of the calibrated set (s_ff = 0.078, R = 2 h, constant wall, Bo = 1; docs/calibration.md
+#: section 4.5): advancing and receding cap-fit angles of drops held until stationary, degrees
+CALIBRATED_THETA = {0.005: (116.5, 110.5), 0.01: (113.9, 106.8), 0.02: (103.8, 96.7), 0.03: (93.0, 77.2),
+                    0.04: (82.7, 68.7), 0.05: (72.7, 65.3), 0.06: (65.8, 62.8)}
+#: the s_sf of the calibrated set that gives each of the paper's angles (window centre)
+CALIBRATED_FOR_PAPER = {0.01: 110.0, 0.035: 80.0, 0.06: 60.0}
+
+
+def reference_text(s_ff: float, s_sf: float) -> str:
+    """What the measured angle is to be compared with: the calibration's window, the paper's angle."""
+    key = round(s_sf, 4)
+    parts = []
+    if round(s_ff, 4) == DEFAULT_S_FF and key in CALIBRATED_THETA:
+        adv, rec = CALIBRATED_THETA[key]
+        parts.append(f"calibration: {rec:.0f}-{adv:.0f} deg")
+        if key in CALIBRATED_FOR_PAPER:
+            parts.append(f"the paper's {CALIBRATED_FOR_PAPER[key]:.0f} deg")
+    elif round(s_ff, 4) == 0.05 and key in PAPER_THETA:
+        parts.append(f"paper: {PAPER_THETA[key]:.0f} deg at s_sf = {s_sf:g}")
+    return "; ".join(parts) if parts else "no reference value at this s_ff, s_sf"
 
 
 def sessile_steps(args) -> dict:
@@ -211,11 +231,13 @@ def main(argv=None) -> int:
                    total_steps=total, progress=True)
     wall_s = time.perf_counter() - t0
     result = measure_sessile(args.out / f"demo.s{args.s_sf:g}.dump", args.out / "contact_angle.png")
-    paper = PAPER_THETA.get(round(args.s_sf, 4))
+    key = round(args.s_sf, 4)
+    calibrated = round(args.s_ff, 4) == DEFAULT_S_FF
+    paper = CALIBRATED_FOR_PAPER.get(key) if calibrated else PAPER_THETA.get(key) if round(args.s_ff, 4) == 0.05 else None
     result.update(s_sf=args.s_sf, radius=args.radius, wall=args.wall, steps=total, wall_seconds=wall_s,
-                  nprocs=args.nprocs, paper_theta=paper, s_ff=args.s_ff, calibrated_sigma=sigma, log=str(run.log))
+                  nprocs=args.nprocs, paper_theta=paper, calibrated_theta_window=CALIBRATED_THETA.get(key) if calibrated else None, s_ff=args.s_ff, calibrated_sigma=sigma, log=str(run.log))
     (args.out / "result.json").write_text(json.dumps(result, indent=2))
-    paper_txt = f"paper: {paper:.0f} deg at s_sf = {args.s_sf:g}" if paper else "paper: no value at this s_sf"
+    paper_txt = reference_text(args.s_ff, args.s_sf)
     print(f"\n  contact angle, cap fit          {result['theta_cap']:.1f} +- {result['theta_cap_std']:.1f} deg"
           f"   ({paper_txt})")
     note = "paper's method"
