@@ -27,6 +27,7 @@ from common import DENSITY, INPUTS, RESULTS, RUNS, SCALE, Timer, append_row, cor
 TABLE = "sigma"
 
 EQ30 = {"equil": 1000, "mueq": 30.0}
+EQLONG = {"equil": 4000, "mueq": 30.0}
 
 # name: (R, cohesion, s_ff, start, steps[, mu (default 1)[, extra deck variables]]); dumps every 100 steps (first cases: steps/20)
 CASES = {
@@ -58,6 +59,11 @@ CASES = {
     "R4.0-shared-lattice-eq30-s0.078": (4.0, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
     "R5.0-shared-lattice-eq30-s0.078": (5.0, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
     "R6.0-shared-lattice-eq30-s0.078": (6.0, "shared", 0.078, "lattice", 2000, 3.0, EQ30),
+    # the large drops again with a four times longer equilibration (4000 steps at mu = 30)
+    "R5.0-shared-lattice-eqlong-s0.078": (5.0, "shared", 0.078, "lattice", 2000, 3.0, EQLONG),
+    "R6.0-shared-lattice-eqlong-s0.078": (6.0, "shared", 0.078, "lattice", 2000, 3.0, EQLONG),
+    "R5.0-shared-lattice-eqlong-s0.05": (5.0, "shared", 0.05, "lattice", 2000, 3.0, EQLONG),
+    "R6.0-shared-lattice-eqlong-s0.05": (6.0, "shared", 0.05, "lattice", 2000, 3.0, EQLONG),
     "R2.0-shared-lattice-eq30-s0.05": (2.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
     "R2.5-shared-lattice-eq30-s0.05": (2.5, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
     "R3.0-shared-lattice-eq30-s0.05": (3.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),

@@ -54,7 +54,7 @@ def _sessile_angles(work, s_ff, sigma_for_g, stages, hold):
     scene.place_droplet(wall, drop, gap=0.5).write(work / "sessile.data")
     run_deck(INPUTS / "sessile_drop.lmp", work, timeout=300,
              variables={"data": "sessile.data", "slist": " ".join(stages), "wall": "constant", "eq": 100,
-                        "ramp": 1000, "settle": 1000, "hold": hold, "every": 100, "s": s_ff, "sigma": sigma_for_g})
+                        "ramp": 1000, "settle": 1000, "hold": hold, "maxchunks": 1, "every": 100, "s": s_ff, "sigma": sigma_for_g})
     angles = {}
     for s in stages:
         u = open_dump(work / f"sessile.s{s}.dump")

@@ -151,7 +151,7 @@ def reference_text(s_ff: float, s_sf: float) -> str:
 
 
 def sessile_steps(args) -> dict:
-    return {"eq": 300, "ramp": args.ramp, "settle": args.hold, "hold": args.hold, "every": 100}
+    return {"eq": 300, "ramp": args.ramp, "settle": args.hold, "hold": args.hold, "maxchunks": 1, "every": 100}
 
 
 def measure_sessile(dump: Path, picture: Path) -> dict:
