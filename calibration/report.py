@@ -234,18 +234,26 @@ def speed_section(plt):
     ax.set_ylabel("|sigma_drop - sigma_slab| / sigma_slab (%)")
     ax.legend(fontsize=7)
     ax = axes[1]
-    by_case = defaultdict(list)
-    for r in ang:
-        s = round(f(r["s_sf"]), 4)
-        if s in PAPER_THETA:
-            by_case[r["case"]].append(abs(f(r["theta_cap"]) - PAPER_THETA[s]))
-    for case, err in by_case.items():
-        r0 = next(r for r in ang if r["case"] == case)
-        ax.plot(f(r0["wall_s_case"]), np.mean(err), "o")
-        ax.annotate(f"{case}, {r0['particles']} p", (f(r0["wall_s_case"]), np.mean(err)), fontsize=6)
+    # contact angles: the advancing-receding window is the uncertainty of theta0; its mean over the s_sf
+    # that both branches ran, against the cost of both branches
+    pairs = (("R2-const-t1-up-st-sff0.078", "R2-const-t1-down-st-sff0.078", "s_ff 0.078, R 2, short holds"),
+             ("R2-const-t1-up-st2-sff0.078", "R2-const-t1-down-st2-sff0.078", "s_ff 0.078, R 2, held"),
+             ("R2.5-const-t1-up-st2-sff0.078", "R2.5-const-t1-down-st2-sff0.078", "s_ff 0.078, R 2.5, held"),
+             ("R2-const-t1-up-st", "R2-const-t1-down-st", "s_ff 0.05, R 2, short holds"),
+             ("R2.5-const-t1-up-st", "R2.5-const-t1-down-st", "s_ff 0.05, R 2.5, short holds"),
+             ("R2-const-t1-up-st2-bo1", "R2-const-t1-down-st2-bo1", "s_ff 0.05, R 2, held"))
+    cost = {r["case"]: f(r["wall_s_case"]) for r in ang}
+    for up, down, label in pairs:
+        w = window(ang, up, down)
+        if not w or up not in cost or down not in cost:
+            continue
+        x = cost[up] + cost[down]
+        y = float(np.mean([abs(v[1] - v[3]) for v in w]))
+        ax.plot(x, y, "o", color="C3" if "0.078" in label else "C0", mfc=None if "held" in label else "none")
+        ax.annotate(label, (x, y), fontsize=6)
     ax.set_xscale("log")
-    ax.set_xlabel("wall time per run (s, 1 core)")
-    ax.set_ylabel("mean |theta_cap - paper| over s_sf = 0.01..0.05 (deg)")
+    ax.set_xlabel("wall time, both branches (s, 1 core)")
+    ax.set_ylabel("mean advancing - receding window (deg)")
     fig.tight_layout()
     fig.savefig(FIGURES / "calibration_speed_accuracy.png", dpi=120)
 

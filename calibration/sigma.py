@@ -101,6 +101,14 @@ def radial_profile(pos, center, rmax, dr=0.1):
     return 0.5 * (edges[1:] + edges[:-1]), counts / vol
 
 
+def interior_density(rc, prof, radius: float, dr: float = 0.1) -> float:
+    """Number density inside r < R - 1.5 h, the shells of the profile weighted by their volume."""
+    rc, prof = np.asarray(rc), np.asarray(prof)
+    m = rc < max(radius - 1.5, 0.6)
+    vol = 4.0 / 3.0 * np.pi * ((rc[m] + dr / 2) ** 3 - (rc[m] - dr / 2) ** 3)
+    return float((prof[m] * vol).sum() / vol.sum())
+
+
 def analyse(dump: Path, radius: float) -> dict:
     from pfsph.analysis import drop as dropmod
     from pfsph.analysis.surface_tension import SurfaceTension
@@ -133,10 +141,9 @@ def analyse(dump: Path, radius: float) -> dict:
         rc, n = radial_profile(whole, whole.mean(axis=0), radius + 1.0)
         profiles.append(n)
     prof = np.mean(profiles, axis=0)
-    inner = rc < max(radius - 1.0, 0.6)
     shell = (rc > radius - 1.0) & (rc < radius + 0.5)
     out["largest_cluster_fraction"] = float(np.min(largest))
-    out["n_interior"] = float(np.mean(prof[inner]))
+    out["n_interior"] = interior_density(rc, prof, radius)
     out["n_shell_peak"] = float(np.max(prof[shell])) if np.any(shell) else float("nan")
     out["r_shell_peak"] = float(rc[shell][np.argmax(prof[shell])]) if np.any(shell) else float("nan")
     return out, rc, prof
