@@ -138,7 +138,8 @@ def window(rows, up, down):
             continue
         d = ok[(down, s_sf)]
         out.append((s_sf, f(a["theta_cap"]), f(a["theta_sec"]), f(d["theta_cap"]), f(d["theta_sec"]),
-                    max(int(f(a["leak_max"])), int(f(d["leak_max"])))))
+                    max(int(f(a["leak_max"])), int(f(d["leak_max"]))),
+                    (f(a["theta_cap_std"]), f(a["theta_sec_std"]), f(d["theta_cap_std"]), f(d["theta_sec_std"]))))
     return out
 
 
@@ -150,9 +151,9 @@ def window_tables(rows):
         print(f"\n### window: {up} / {down}")
         print("| s_sf | advancing, cap / sections | receding, cap / sections | window (cap) | centre (cap) | leaks |")
         print("|---|---|---|---|---|---|")
-        for s_sf, ac, asec, rc, rsec, leak in w:
-            print(f"| {s_sf:g} | {ac:.1f} / {asec:.1f} | {rc:.1f} / {rsec:.1f} | {abs(ac - rc):.1f} | "
-                  f"{0.5 * (ac + rc):.1f} | {leak} |")
+        for s_sf, ac, asec, rc, rsec, leak, (acs, ass, rcs, rss) in w:
+            print(f"| {s_sf:g} | {ac:.1f} ± {acs:.1f} / {asec:.1f} ± {ass:.1f} | {rc:.1f} ± {rcs:.1f} / {rsec:.1f} ± {rss:.1f} | "
+                  f"{abs(ac - rc):.1f} | {0.5 * (ac + rc):.1f} | {leak} |")
         s_sf = np.array([x[0] for x in w])
         centre = np.array([0.5 * (x[1] + x[3]) for x in w])
         for target in sorted(PAPER_THETA.values(), reverse=True):
