@@ -103,6 +103,8 @@ CASES = {
     # a third resolution, advancing only, at the s_sf mapped onto the paper's 110, 80 (about) and 60 deg
     "R3-const-t1-up-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.01 0.03 0.06", "hold": 1000,
                                                        "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
+    "R3-const-t1-down-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.06 0.03 0.01", "hold": 1000,
+                                                         "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
     # where does the plain wall stop being tight, and what angle lies there? s_sf = 0.05 ... 0.08, both ways
     "R2-const-t1-up-st2-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.05 0.06 0.07 0.08",
                                                             "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,

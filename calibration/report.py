@@ -127,7 +127,8 @@ WINDOW_PAIRS = (("R2-const-t1-up-st2-sff0.078", "R2-const-t1-down-st2-sff0.078")
                 ("R2.5-const-t1-up-st2-sff0.078", "R2.5-const-t1-down-st2-sff0.078"),
                 ("R2-const-t1-up-st2-bo1", "R2-const-t1-down-st2-bo1"),
                 ("R2-const41-t1-up-st2-sff0.078", "R2-const41-t1-down-st2-sff0.078"),
-                ("R2-const-t1-up-st2-high-sff0.078", "R2-const-t1-down-st2-high-sff0.078"))
+                ("R2-const-t1-up-st2-high-sff0.078", "R2-const-t1-down-st2-high-sff0.078"),
+                ("R3-const-t1-up-st2-sff0.078", "R3-const-t1-down-st2-sff0.078"))
 
 
 def window(rows, up, down):
