@@ -105,6 +105,11 @@ CASES = {
                                                        "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
     "R3-const-t1-down-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.06 0.03 0.01", "hold": 1000,
                                                          "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
+    # larger drops landed at s_sf = 0.06 (window 2-3 deg at R = 2-3 h): does the rise with resolution go on?
+    "R3.5-const-t1-land-st2-sff0.078": ((3.5, 18.0, 1.0), {"wall": "constant", "slist": "0.06", "hold": 1000,
+                                                           "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
+    "R4-const-t1-land-st2-sff0.078": ((4.0, 20.0, 1.0), {"wall": "constant", "slist": "0.06", "hold": 1000,
+                                                         "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
     # where does the plain wall stop being tight, and what angle lies there? s_sf = 0.05 ... 0.08, both ways
     "R2-const-t1-up-st2-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.05 0.06 0.07 0.08",
                                                             "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
@@ -163,8 +168,12 @@ def analyse_stage(dump: Path) -> dict:
                theta_min=float(np.mean(r.theta_min)), theta_max=float(np.mean(r.theta_max)),
                n_drop=float(np.mean(r.n_drop)))
     q = max(1, nf // 4)
-    first = ContactAngle(u).run(start=0, stop=q).results.theta_cap
-    out["drift_cap"] = float(np.mean(r.theta_cap[-q:]) - np.mean(first))
+    try:
+        first = ContactAngle(u).run(start=0, stop=q).results.theta_cap
+        out["drift_cap"] = float(np.mean(r.theta_cap[-q:]) - np.mean(first))
+    except Exception as exc:  # e.g. a large drop still landing early in the stage: no cap on the wall yet
+        out["drift_cap"] = float("nan")
+        out["drift_note"] = f"first quarter not measurable: {type(exc).__name__}"
     return out
 
 
