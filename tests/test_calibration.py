@@ -122,22 +122,18 @@ def test_contact_angle_decreases_with_s_sf(sessile):
         assert th[0] > th[1] > th[2], f"theta0 does not decrease with s_sf: {sessile}"
 
 
-def test_contact_angle_hydrophobic_at_001_hydrophilic_at_003(sessile):
-    """On the cap fit (within 1 deg on synthetic caps); single sections scatter by 5-10 deg."""
-    cap_001, sec_001 = sessile[0.01]
-    cap_003, sec_003 = sessile[0.03]
+@pytest.mark.parametrize("drops, s_wet", [("sessile", 0.03), ("sessile_calibrated", 0.06)])
+def test_contact_angle_above_90_at_001_below_90_at_wetting_s_sf(request, drops, s_wet):
+    """theta0 on either side of 90 deg: the paper's 110 deg at s_sf = 0.01 and 60 deg at 0.03 (s_ff = 0.05);
+    in the calibrated set the s_sf for 110 and 60 deg are 0.01 and 0.06.  On the cap fit (within 1 deg on
+    synthetic caps); single sections scatter by 5-10 deg."""
+    angles = request.getfixturevalue(drops)
+    cap_001, sec_001 = angles[0.01]
+    cap_wet, sec_wet = angles[s_wet]
     assert cap_001 > 90.0, f"theta0(0.01) = {cap_001:.1f} deg (cap fit; sections {sec_001:.1f}), not above 90"
-    assert cap_003 < 90.0, f"theta0(0.03) = {cap_003:.1f} deg (cap fit; sections {sec_003:.1f}), not below 90"
+    assert cap_wet < 90.0, f"theta0({s_wet}) = {cap_wet:.1f} deg (cap fit; sections {sec_wet:.1f}), not below 90"
 
 
 def test_calibrated_contact_angle_decreases_with_s_sf(sessile_calibrated):
     th = [sessile_calibrated[s][0] for s in sorted(sessile_calibrated)]
     assert th[0] > th[1] > th[2], f"theta0 (cap fit) does not decrease with s_sf: {sessile_calibrated}"
-
-
-def test_calibrated_contact_angle_hydrophobic_at_001_hydrophilic_at_006(sessile_calibrated):
-    """The calibrated s_sf of the paper's 110 deg (0.01) and 60 deg (0.06) lie on either side of 90 deg."""
-    cap_001, sec_001 = sessile_calibrated[0.01]
-    cap_006, sec_006 = sessile_calibrated[0.06]
-    assert cap_001 > 90.0, f"theta0(0.01) = {cap_001:.1f} deg (cap fit; sections {sec_001:.1f}), not above 90"
-    assert cap_006 < 90.0, f"theta0(0.06) = {cap_006:.1f} deg (cap fit; sections {sec_006:.1f}), not below 90"
