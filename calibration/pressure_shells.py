@@ -1,0 +1,72 @@
+"""Virial pressure of free drops in concentric shells: is the interior at one pressure?
+
+    .venv/bin/python calibration/pressure_shells.py
+
+Reads the dumps that ``calibration/sigma.py`` left in ``calibration/runs/sigma/`` (run that first) for
+the equilibrated drops of R >= 4 h and writes, per drop and shell r in [lo, hi) around the centre of mass,
+P = -sum(stress) / (3 V_shell) over the second half of the frames to
+``docs/results/sigma_pressure_shells.csv``.  The Laplace test (eq. 25) assumes that the whole sphere
+r < r_v is at one pressure; the shells show whether it is.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import RESULTS, RUNS, load_table  # noqa: E402
+
+TABLE = "sigma_pressure_shells"
+
+
+def shell_pressures(dump: Path, radius: float, edges) -> list[tuple[float, float, float, int]]:
+    from pfsph.dumpio import STRESS_COLUMNS, open_dump
+
+    u = open_dump(dump, columns=STRESS_COLUMNS)
+    nf = u.trajectory.n_frames
+    sums = np.zeros(len(edges) - 1)
+    counts = np.zeros(len(edges) - 1)
+    frames = 0
+    for ts in u.trajectory[nf // 2:]:
+        pos = u.atoms.positions.astype(float)
+        r = np.linalg.norm(pos - pos.mean(axis=0), axis=1)
+        trace = sum(np.asarray(ts.data[c], dtype=float) for c in STRESS_COLUMNS)
+        k = np.digitize(r, edges) - 1
+        ok = (k >= 0) & (k < len(edges) - 1)
+        sums += np.bincount(k[ok], weights=trace[ok], minlength=len(edges) - 1)
+        counts += np.bincount(k[ok], minlength=len(edges) - 1)
+        frames += 1
+    vol = 4.0 / 3.0 * np.pi * (np.asarray(edges[1:]) ** 3 - np.asarray(edges[:-1]) ** 3)
+    p = -sums / frames / (3.0 * vol)
+    return [(edges[i], edges[i + 1], float(p[i]), int(round(counts[i] / frames))) for i in range(len(p))]
+
+
+def main() -> int:
+    rows = [r for r in load_table("sigma") if r.get("status") == "ok" and float(r["R_set"]) >= 4.0
+            and float(r.get("equil") or 0) > 0]
+    out = []
+    for r in rows:
+        dump = RUNS / "sigma" / r["name"] / "drop.dump"
+        if not dump.is_file():
+            print(f"{r['name']}: no dump in {dump.parent} (run calibration/sigma.py first)")
+            continue
+        radius = float(r["radius"])
+        edges = [e for e in (0.0, 1.5, 2.5, 3.5) if e < radius - 1.6] + [radius - 1.5]
+        for lo, hi, p, n in shell_pressures(dump, radius, edges):
+            out.append({"name": r["name"], "s_ff": r["s_ff"], "R": f"{radius:.3f}", "r_lo": f"{lo:.2f}",
+                        "r_hi": f"{hi:.2f}", "particles": n, "pressure": f"{p:.5f}"})
+            print(r["name"], f"{lo:.2f}-{hi:.2f}", f"{p:.4f}", n)
+    import csv
+
+    with open(RESULTS / f"{TABLE}.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=["name", "s_ff", "R", "r_lo", "r_hi", "particles", "pressure"])
+        w.writeheader()
+        w.writerows(out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
