@@ -30,6 +30,11 @@ TABLE = "contact_angle"
 DOWN = "0.05 0.04 0.03 0.02 0.01 0.005 0.001"
 UP = "0.001 0.005 0.01 0.02 0.03 0.04 0.05"
 
+#: held until stationary: chunks of 1000 steps until the centre-of-mass height moves < 0.002 h, at most 12
+STATIONARY = {"hold": 1000, "maxchunks": 12, "tol": 0.002}
+#: the calibrated s_ff (slab sigma = 0.25) and g for that sigma (Bo = 1)
+CALIBRATED = {"s": 0.078, "sigma": 0.25}
+
 # name: scene (radius, box, wall thickness), deck variables
 CASES = {
     "R2-const-t1-down": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN}),
@@ -78,49 +83,39 @@ CASES = {
                                                           "slist": "0.12 0.15 0.18 0.22", "s": 0.078, "sigma": 0.25}),
     "R2-const41-t1-up-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0, "slist": "0.04 0.08 0.12",
                                                         "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
-    # held longer and to a tighter test: chunks of 1000 steps until the centre-of-mass height moves < 0.002 h
-    # (at most 12 chunks), both directions, the plain wall (tight up to s_sf = 0.06) and the over-dense wall 41
+    # held longer and to a tighter test (STATIONARY), both directions, the plain wall (tight up to
+    # s_sf = 0.06) and the over-dense wall 41
     "R2-const-t1-up-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.04 0.05 0.06",
-                                                       "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
-                                                       "sigma": 0.25}),
+        **STATIONARY, **CALIBRATED}),
     "R2-const-t1-down-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.06 0.05 0.04 0.03 0.02 0.01 0.005",
-                                                         "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
-                                                         "sigma": 0.25}),
-    "R2-const41-t1-up-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0,
-                                                         "slist": "0.02 0.04 0.06 0.08 0.10 0.12", "hold": 1000,
-                                                         "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
-    "R2-const41-t1-down-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0,
-                                                           "slist": "0.12 0.10 0.08 0.06 0.04 0.02", "hold": 1000,
-                                                           "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
-    # the second resolution of the calibrated set (R = 2.5 h), and the paper's s_ff = 0.05 at Bo = 1 with its
-    # slab sigma (0.131), both held to the tighter test
+        **STATIONARY, **CALIBRATED}),
+    "R2-const41-t1-up-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0, "slist": "0.02 0.04 0.06 0.08 0.10 0.12",
+        **STATIONARY, **CALIBRATED}),
+    "R2-const41-t1-down-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0, "slist": "0.12 0.10 0.08 0.06 0.04 0.02",
+        **STATIONARY, **CALIBRATED}),
+    # the second resolution of the calibrated set (R = 2.5 h)
     "R2.5-const-t1-up-st2-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.04 0.05 0.06",
-                                                         "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
-                                                         "sigma": 0.25}),
-    "R2.5-const-t1-down-st2-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant",
-                                                           "slist": "0.06 0.05 0.04 0.03 0.02 0.01 0.005", "hold": 1000,
-                                                           "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
-    # a third resolution, advancing only, at the s_sf mapped onto the paper's 110, 80 (about) and 60 deg
-    "R3-const-t1-up-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.01 0.03 0.06", "hold": 1000,
-                                                       "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
-    "R3-const-t1-down-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.06 0.03 0.01", "hold": 1000,
-                                                         "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
+        **STATIONARY, **CALIBRATED}),
+    "R2.5-const-t1-down-st2-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": "0.06 0.05 0.04 0.03 0.02 0.01 0.005",
+        **STATIONARY, **CALIBRATED}),
+    # a third resolution at the s_sf mapped onto the paper's 110, 80 (about) and 60 deg
+    "R3-const-t1-up-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.01 0.03 0.06",
+        **STATIONARY, **CALIBRATED}),
+    "R3-const-t1-down-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.06 0.03 0.01",
+        **STATIONARY, **CALIBRATED}),
     # larger drops landed at s_sf = 0.06 (window 2-3 deg at R = 2-3 h): does the rise with resolution go on?
-    "R3.5-const-t1-land-st2-sff0.078": ((3.5, 18.0, 1.0), {"wall": "constant", "slist": "0.06", "hold": 1000,
-                                                           "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
-    "R4-const-t1-land-st2-sff0.078": ((4.0, 20.0, 1.0), {"wall": "constant", "slist": "0.06", "hold": 1000,
-                                                         "maxchunks": 12, "tol": 0.002, "s": 0.078, "sigma": 0.25}),
+    "R3.5-const-t1-land-st2-sff0.078": ((3.5, 18.0, 1.0), {"wall": "constant", "slist": "0.06",
+        **STATIONARY, **CALIBRATED}),
+    "R4-const-t1-land-st2-sff0.078": ((4.0, 20.0, 1.0), {"wall": "constant", "slist": "0.06",
+        **STATIONARY, **CALIBRATED}),
     # where does the plain wall stop being tight, and what angle lies there? s_sf = 0.05 ... 0.08, both ways
     "R2-const-t1-up-st2-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.05 0.06 0.07 0.08",
-                                                            "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
-                                                            "sigma": 0.25}),
+        **STATIONARY, **CALIBRATED}),
     "R2-const-t1-down-st2-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.07 0.06 0.05",
-                                                              "hold": 1000, "maxchunks": 12, "tol": 0.002, "s": 0.078,
-                                                              "sigma": 0.25}),
-    "R2-const-t1-up-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP, "hold": 1000, "maxchunks": 12,
-                                                  "tol": 0.002, "sigma": 0.131}),
-    "R2-const-t1-down-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN, "hold": 1000, "maxchunks": 12,
-                                                    "tol": 0.002, "sigma": 0.131}),
+        **STATIONARY, **CALIBRATED}),
+    # the paper's s_ff = 0.05 at Bo = 1 with its slab sigma (0.131)
+    "R2-const-t1-up-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP, "sigma": 0.131, **STATIONARY}),
+    "R2-const-t1-down-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN, "sigma": 0.131, **STATIONARY}),
     # is a 2 h wall tight where the 1 h wall let particles in (s_ff = 0.078, s_sf = 0.08)?
     "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
                                                      "sigma": 0.25}),
