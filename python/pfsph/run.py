@@ -34,6 +34,15 @@ class RunResult:
     wall_seconds: float | None
 
 
+def find_deck(name: str) -> Path:
+    """A file of ``inputs/`` (deck or include file): the working directory's, else the installed copy."""
+    for base in (Path.cwd(), Path(__file__).resolve().parent):
+        path = base / "inputs" / name
+        if path.is_file():
+            return path
+    raise FileNotFoundError(f"inputs/{name} not found: reinstall pfsph (pip install .)")
+
+
 def lmp_command(nprocs: int = 1) -> list[str]:
     """``lmp`` of the active environment, behind ``mpiexec -n nprocs`` when nprocs > 1."""
     if nprocs < 1:
