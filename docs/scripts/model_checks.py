@@ -4,64 +4,21 @@
 Run from the repository root:
     .venv/bin/python docs/scripts/model_checks.py
 
-Uses numpy/scipy only (matplotlib, Agg backend, for docs/figures/cohesion_force.png).
+Kernel, EOS and parameters come from the package (``pfsph.kernel``, ``pfsph.eos``,
+``pfsph.params``: one implementation of each); numpy/scipy do the integrals and
+matplotlib (Agg) draws results/model/cohesion_force.png.
 Model units: m = 1, h = 1 unless stated (the paper's choice).
-The kernel is taken from python/pfsph/kernel.py when that file exists (loaded by
-path, without importing the pfsph package); otherwise a local copy is used. When
-both exist they are compared.
 """
-import importlib.util
 import os
-import sys
 
 import numpy as np
 from scipy import integrate, optimize
 
+from pfsph.eos import Linear, VanDerWaals
+from pfsph.kernel import alpha, kernel, kernel_dr, w  # noqa: F401  (kernel_dr: used by readers of this script)
+from pfsph.params import PAPER
+
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-
-
-# --------------------------------------------------------------------------
-# kernel (eq. 5), support h, q = 3 r / h
-def _w_local(q):
-    q = np.asarray(q, dtype=float)
-    out = np.where(q < 3.0, (3.0 - q) ** 5, 0.0)
-    out = out - np.where(q < 2.0, 6.0 * (2.0 - q) ** 5, 0.0)
-    out = out + np.where(q < 1.0, 15.0 * (1.0 - q) ** 5, 0.0)
-    return out
-
-
-def _dw_local(q):
-    q = np.asarray(q, dtype=float)
-    out = np.where(q < 3.0, -5.0 * (3.0 - q) ** 4, 0.0)
-    out = out + np.where(q < 2.0, 30.0 * (2.0 - q) ** 4, 0.0)
-    out = out - np.where(q < 1.0, 75.0 * (1.0 - q) ** 4, 0.0)
-    return out
-
-
-def _alpha_local(h):
-    return 9.0 / (40.0 * np.pi * h ** 3)
-
-
-def _kernel_local(r, h):
-    return _alpha_local(h) * _w_local(3.0 * np.asarray(r, float) / h)
-
-
-def _kernel_dr_local(r, h):
-    return _alpha_local(h) * _dw_local(3.0 * np.asarray(r, float) / h) * 3.0 / h
-
-
-w, kernel, kernel_dr, alpha = _w_local, _kernel_local, _kernel_dr_local, _alpha_local
-KERNEL_SOURCE = "local copy in docs/scripts/model_checks.py"
-_kpath = os.path.join(ROOT, "python", "pfsph", "kernel.py")
-if os.path.exists(_kpath):
-    try:
-        spec = importlib.util.spec_from_file_location("pfsph_kernel", _kpath)
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        w, kernel, kernel_dr, alpha = mod.w, mod.kernel, mod.kernel_dr, mod.alpha
-        KERNEL_SOURCE = "python/pfsph/kernel.py"
-    except Exception as exc:  # keep the checks usable if the module is broken
-        print(f"WARNING: could not load python/pfsph/kernel.py ({exc}); using local copy")
 
 
 def quad(f, a, b, **kw):
@@ -75,29 +32,22 @@ def section(title):
     print("=" * 72)
 
 
-# parameters of the paper
-KT, A_VDW, B_VDW = 1.6, 3.0, 1.0 / 3.0
-RHO0 = 39.2          # paper's average density, m = h = 1 -> number density 39.2 / h^3
+# parameters of the paper (pfsph.params.PAPER)
+KT, A_VDW, B_VDW = PAPER.eos_kT, PAPER.eos_a, PAPER.eos_b
+RHO0 = PAPER.number_density  # paper's average density, m = h = 1 -> number density 39.2 / h^3
 N0 = RHO0            # number density (m = 1)
-S_FF = 0.05          # fluid-fluid interaction strength
-A_COH, B_COH, F1, F2 = 2.0, -1.0, 0.8, 1.0
-SIGMA_PAPER = 0.25
+S_FF = PAPER.s_ff    # fluid-fluid interaction strength
+A_COH, B_COH, F1, F2 = PAPER.cohesion_A, PAPER.cohesion_B, PAPER.cohesion_h1, PAPER.cohesion_h2
+SIGMA_PAPER = PAPER.sigma
 H = 1.0
 
 # --------------------------------------------------------------------------
 section("1. Kernel normalisation (eq. 3, eq. 5)")
-print(f"kernel source: {KERNEL_SOURCE}")
-if KERNEL_SOURCE != "python/pfsph/kernel.py":
-    pass
-else:
-    rr = np.linspace(0.0, 1.2, 2401)
-    d0 = np.max(np.abs(np.asarray(kernel(rr, H)) - _kernel_local(rr, H)))
-    d1 = np.max(np.abs(np.asarray(kernel_dr(rr, H)) - _kernel_dr_local(rr, H)))
-    print(f"max |W_pkg - W_ref| = {d0:.3e}, max |dW/dr_pkg - ref| = {d1:.3e} on r in [0, 1.2h]")
+print("kernel source: python/pfsph/kernel.py")
 
 I_w = quad(lambda r: float(w(3.0 * r / H)) * 4.0 * np.pi * r * r, 0.0, H, points=[1 / 3, 2 / 3])
 alpha_exact = 1.0 / I_w
-alpha_paper = 81.0 / (359.0 * np.pi)
+alpha_paper = PAPER.kernel_constant
 alpha_pkg = float(alpha(H))
 print(f"int_0^h w(3r/h) 4 pi r^2 dr          = {I_w:.10f}  (h = 1)")
 print(f"alpha that normalises W  = 1/that    = {alpha_exact:.10f}")
@@ -120,18 +70,15 @@ section("2. van der Waals EOS (eq. 17): P = kT r/(1 - b r) - a r^2, r = rho/S")
 
 
 def p_vdw(rho, S=1.0):
-    x = np.asarray(rho, float) / S
-    return KT * x / (1.0 - B_VDW * x) - A_VDW * x * x
+    return VanDerWaals(KT, A_VDW, B_VDW, S).pressure(rho)
 
 
 def dp_vdw(rho, S=1.0):
-    x = np.asarray(rho, float) / S
-    return (KT / (1.0 - B_VDW * x) ** 2 - 2.0 * A_VDW * x) / S
+    return VanDerWaals(KT, A_VDW, B_VDW, S).sound_speed_sq(rho)
 
 
 def u_vdw(rho, S=1.0):
-    x = np.asarray(rho, float) / S
-    return (KT * np.log(x / (1.0 - B_VDW * x)) - A_VDW * x) / S
+    return VanDerWaals(KT, A_VDW, B_VDW, S).internal_energy(rho)
 
 
 print(f"kT = {KT}, a = {A_VDW}, b = {B_VDW:.6f}; singular at rho_hat = 1/b = {1 / B_VDW:.4f}")
@@ -168,11 +115,11 @@ print(f"vdW   u(rho): max rel |du/drho - P/rho^2| on [19.6, 51] = {err_v:.2e}")
 
 
 def p_lin(rho, c, rho0, p0=0.0):
-    return c * c * (rho - rho0) + p0
+    return Linear(c, rho0, p0).pressure(rho)
 
 
 def u_lin(rho, c, rho0, p0=0.0):
-    return c * c * np.log(rho) + (c * c * rho0 - p0) / rho
+    return Linear(c, rho0, p0).internal_energy(rho)
 
 
 cl, p0l = 1.3, 0.7
@@ -310,7 +257,7 @@ try:
             ax.set_ylabel(r"$F(r)$  ($>0$ repulsive; $h$ = 1)")
         ax.legend(fontsize=8)
     fig.tight_layout()
-    out = os.path.join(ROOT, "docs", "figures", "cohesion_force.png")
+    out = os.path.join(ROOT, "results", "model", "cohesion_force.png")
     os.makedirs(os.path.dirname(out), exist_ok=True)
     fig.savefig(out, dpi=120)
     print(f"\nwrote {os.path.relpath(out, ROOT)}")

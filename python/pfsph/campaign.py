@@ -1,0 +1,186 @@
+"""Resumable results tables of campaigns: one CSV row per finished run, with its cost.
+
+A campaign driver (``calibration/*.py`` today) runs cases one by one and appends
+one row per run to ``results/<campaign>/<table>.csv``.  A row whose ``name`` is
+already in the table is not run again, so a campaign that was stopped resumes
+where it stopped and loses nothing it had finished.  Every row carries the cost
+of its run (``wall_s``, ``cores``, and whatever counts the driver adds).
+
+Run folders (dumps, logs) go to ``<campaign>/runs/<table>/<name>/`` beside the
+driver and are not committed; the tables are.
+
+Examples
+--------
+::
+
+    from pfsph.campaign import CampaignPaths, ResultsTable, Timer
+
+    paths = CampaignPaths.beside(__file__)          # in calibration/sigma_slab.py
+    table = ResultsTable(paths.results / "sigma_slab.csv")
+    if not table.done("slab-s0.078"):
+        with Timer() as t:
+            ...                                      # run and measure
+        table.append({"name": "slab-s0.078", "wall_s": t.seconds, "cores": 1, ...})
+
+``pfsph campaign status`` sums the tables up (:func:`summary`).
+"""
+
+from __future__ import annotations
+
+import csv
+import fcntl
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import ParameterError
+
+
+@dataclass(frozen=True)
+class CampaignPaths:
+    """Where a campaign's inputs, results tables, figures and run folders live.
+
+    Attributes
+    ----------
+    root : Path
+        The checkout (the folder holding ``inputs/`` and ``results/``).
+    name : str
+        Campaign name: the driver's folder (``calibration``).
+    """
+
+    root: Path
+    name: str
+
+    @classmethod
+    def beside(cls, driver: str | Path) -> "CampaignPaths":
+        """Paths of the campaign whose driver file is ``driver`` (``calibration/<driver>.py``)."""
+        folder = Path(driver).resolve().parent
+        root = folder.parent
+        if not (root / "inputs").is_dir():
+            raise ParameterError(f"{driver} is not inside a pfsph checkout (no inputs/ beside {folder})")
+        return cls(root=root, name=folder.name)
+
+    @property
+    def inputs(self) -> Path:
+        return self.root / "inputs"
+
+    @property
+    def results(self) -> Path:
+        """``results/<campaign>/``: the committed CSV tables."""
+        return self.root / "results" / self.name
+
+    @property
+    def figures(self) -> Path:
+        """``results/<campaign>/figures/``: figures drawn from the tables (docs link to them)."""
+        return self.results / "figures"
+
+    @property
+    def runs(self) -> Path:
+        """``<campaign>/runs/``: run folders (dumps, logs), not committed."""
+        return self.root / self.name / "runs"
+
+
+class ResultsTable:
+    """A CSV table of finished runs, keyed by the ``name`` column, safe to append to from parallel drivers.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file; created with its folder on the first :meth:`append`.
+    """
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+
+    @property
+    def name(self) -> str:
+        return self.path.stem
+
+    def rows(self) -> list[dict]:
+        """All rows, as dicts of strings (empty if the table does not exist yet)."""
+        if not self.path.is_file():
+            return []
+        with open(self.path, newline="", encoding="utf-8") as fh:
+            return list(csv.DictReader(fh))
+
+    def done(self, name: str) -> bool:
+        """Whether a run called ``name`` has a row."""
+        return any(row.get("name") == name for row in self.rows())
+
+    def append(self, row: dict) -> None:
+        """Append ``row``, widening the header if it has new keys.
+
+        An exclusive lock on ``.<table>.lock`` beside the table keeps drivers running side by side from
+        losing each other's rows; the table is replaced atomically.
+        """
+        if "name" not in row:
+            raise ParameterError(f"a results row needs a 'name', got keys {sorted(row)}")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with open(self.path.parent / f".{self.path.stem}.lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            rows = self.rows()
+            keys = list(rows[0].keys()) if rows else []
+            for k in row:
+                if k not in keys:
+                    keys.append(k)
+            rows.append({k: _fmt(v) for k, v in row.items()})
+            tmp = self.path.with_suffix(".tmp")
+            with open(tmp, "w", newline="", encoding="utf-8") as fh:
+                writer = csv.DictWriter(fh, fieldnames=keys)
+                writer.writeheader()
+                for r in rows:
+                    writer.writerow({k: r.get(k, "") for k in keys})
+            os.replace(tmp, self.path)
+
+
+def _fmt(value):
+    return f"{value:.6g}" if isinstance(value, float) else value
+
+
+def summary(path: str | Path) -> dict:
+    """Rows, status counts and cost of one results table.
+
+    Returns
+    -------
+    dict
+        ``table``, ``rows``, ``status`` (count per value of the ``status`` column, ``"-"`` where a table has
+        none), ``wall_s`` (sum of the ``wall_s`` or ``wall_s_case`` column, s) and ``core_hours``
+        (``wall_s * cores / 3600`` summed row by row; ``cores`` defaults to 1).
+    """
+    table = ResultsTable(path)
+    rows = table.rows()
+    status: dict[str, int] = {}
+    wall = core_s = 0.0
+    for row in rows:
+        key = row.get("status") or "-"
+        status[key] = status.get(key, 0) + 1
+        seconds = _number(row.get("wall_s") or row.get("wall_s_case"))
+        wall += seconds
+        core_s += seconds * (_number(row.get("cores")) or 1.0)
+    return {"table": str(table.path), "rows": len(rows), "status": status, "wall_s": wall,
+            "core_hours": core_s / 3600.0}
+
+
+def _number(text) -> float:
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return 0.0
+
+
+def cores() -> int:
+    """Cores one run of a campaign uses (the drivers run LAMMPS on one rank)."""
+    return 1
+
+
+class Timer:
+    """Wall time of a ``with`` block, in ``.seconds``."""
+
+    def __enter__(self):
+        self.t0 = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        self.seconds = time.perf_counter() - self.t0
+        return False
