@@ -9,7 +9,7 @@ For each case of ``CASES``: make the scene with the toolkit's command line
 four cross-sections) over the second half of the stage.  The drift of the
 cap angle between the first and the last quarter of the stage tells whether it
 was stationary.  Fluid particles below the top wall layer are counted in every
-frame (leaks).  One row per (case, s_sf) goes to ``docs/results/contact_angle.csv``;
+frame (leaks).  One row per (case, s_sf) goes to ``results/calibration/contact_angle.csv``;
 cases already there are skipped.
 """
 
@@ -23,10 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import INPUTS, RUNS, Timer, append_row, cores, done, load_table  # noqa: E402
+from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
 
-TABLE = "contact_angle"
+PATHS = CampaignPaths.beside(__file__)
+
+TABLE = ResultsTable(PATHS.results / "contact_angle.csv")
 DOWN = "0.05 0.04 0.03 0.02 0.01 0.005 0.001"
 UP = "0.001 0.005 0.01 0.02 0.03 0.04 0.05"
 
@@ -178,14 +179,14 @@ def run_case(name: str) -> None:
     (radius, box, thickness), extra = CASES[name]
     variables = dict(DEFAULTS)
     variables.update(extra)
-    work = RUNS / TABLE / name
+    work = PATHS.runs / TABLE.name / name
     wall_density = variables.pop("wall_density", None)
     data = make_scene(work, radius, box, thickness, wall_density)
     variables["data"] = data.name
     stages = variables["slist"].split()
     steps_run = None
     deck = work / "sessile_drop.lmp"  # a snapshot: LAMMPS re-reads the deck at every jump
-    shutil.copyfile(INPUTS / "sessile_drop.lmp", deck)
+    shutil.copyfile(PATHS.inputs / "sessile_drop.lmp", deck)
     with Timer() as t:
         try:
             run = run_deck(deck, work, variables=variables)
@@ -224,7 +225,7 @@ def run_case(name: str) -> None:
                 row["status"] = status
             except Exception as exc:  # failure of the measurement is a result (e.g. drop spread off)
                 row["status"] = f"analysis failed: {type(exc).__name__}: {exc}"
-        append_row(TABLE, row)
+        TABLE.append(row)
         print(row["name"], {k: row.get(k) for k in ("theta_cap", "theta_sec", "drift_cap", "leak_max", "status")},
               flush=True)
 
@@ -234,13 +235,13 @@ def main(argv=None) -> int:
     p.add_argument("--only", nargs="*", help="case names to run (default: all)")
     p.add_argument("--list", action="store_true")
     args = p.parse_args(argv)
-    have = {row["case"] for row in load_table(TABLE)}
+    have = {row["case"] for row in TABLE.rows()}
     if args.list:
         for k, v in CASES.items():
             print(k, v, "done" if k in have else "")
         return 0
     for name in args.only or CASES:
-        if name in have or done(TABLE, name):
+        if name in have or TABLE.done(name):
             continue
         run_case(name)
     return 0

@@ -5,20 +5,13 @@
 
 from scipy.optimize import brentq
 
-KT, A, B, S = 1.6, 3.0, 1.0 / 3.0, 16.9975
-RHO0 = 39.2
+from pfsph.params import CALIBRATED
 
+EOS = CALIBRATED.eos
+S, RHO0 = EOS.scale, CALIBRATED.number_density
+p_vdw = EOS.pressure
 
-def p_vdw(rho):
-    x = rho / S
-    return KT * x / (1 - B * x) - A * x * x
-
-
-def dpdrho(rho, eps=1e-5):
-    return (p_vdw(rho + eps) - p_vdw(rho - eps)) / (2 * eps)
-
-
-c2 = dpdrho(RHO0)
+c2 = float(EOS.sound_speed_sq(RHO0))
 print(f"vdW (S = {S}): c^2 = dP/drho(39.2) = {c2:.4f}, c = {c2 ** 0.5:.4f}, "
       f"compressibility 1/(rho c^2) = {1 / (RHO0 * c2):.4f}")
 for label, dp in (("Laplace 2 sigma/R, sigma = 0.35, R = 2 h", 0.35), ("Laplace, sigma = 0.35, R = 4 h", 0.175)):

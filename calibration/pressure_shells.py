@@ -5,7 +5,7 @@
 Reads the dumps that ``calibration/sigma.py`` left in ``calibration/runs/sigma/`` (run that first) for
 the equilibrated drops of R >= 4 h and writes, per drop and shell r in [lo, hi) around the centre of mass,
 P = -sum(stress) / (3 V_shell) over the second half of the frames to
-``docs/results/sigma_pressure_shells.csv``.  The Laplace test (eq. 25) assumes that the whole sphere
+``results/calibration/sigma_pressure_shells.csv``.  The Laplace test (eq. 25) assumes that the whole sphere
 r < r_v is at one pressure; the shells show whether it is.
 """
 
@@ -16,8 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import RESULTS, RUNS, load_table  # noqa: E402
+from pfsph.campaign import CampaignPaths, ResultsTable
+
+PATHS = CampaignPaths.beside(__file__)
+SIGMA = ResultsTable(PATHS.results / "sigma.csv")
 
 TABLE = "sigma_pressure_shells"
 
@@ -45,11 +47,11 @@ def shell_pressures(dump: Path, radius: float, edges) -> list[tuple[float, float
 
 
 def main() -> int:
-    rows = [r for r in load_table("sigma") if r.get("status") == "ok" and float(r["R_set"]) >= 4.0
+    rows = [r for r in SIGMA.rows() if r.get("status") == "ok" and float(r["R_set"]) >= 4.0
             and float(r.get("equil") or 0) > 0]
     out = []
     for r in rows:
-        dump = RUNS / "sigma" / r["name"] / "drop.dump"
+        dump = PATHS.runs / SIGMA.name / r["name"] / "drop.dump"
         if not dump.is_file():
             print(f"{r['name']}: no dump in {dump.parent} (run calibration/sigma.py first)")
             continue
@@ -61,7 +63,7 @@ def main() -> int:
             print(r["name"], f"{lo:.2f}-{hi:.2f}", f"{p:.4f}", n)
     import csv
 
-    with open(RESULTS / f"{TABLE}.csv", "w", newline="", encoding="utf-8") as fh:
+    with open(PATHS.results / f"{TABLE}.csv", "w", newline="", encoding="utf-8") as fh:
         w = csv.DictWriter(fh, fieldnames=["name", "s_ff", "R", "r_lo", "r_hi", "particles", "pressure"])
         w.writeheader()
         w.writerows(out)

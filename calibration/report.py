@@ -1,9 +1,9 @@
-"""Figures and summary numbers of docs/calibration.md from the CSV tables in docs/results/.
+"""Figures and summary numbers of docs/calibration.md from the CSV tables in results/calibration/.
 
     .venv/bin/python calibration/report.py
 
 Reads ``sigma.csv``, ``sigma_profiles.csv`` and ``contact_angle.csv``; writes
-``docs/figures/calibration_*.png``, ``docs/results/sigma_fit.csv`` and prints
+``results/calibration/figures/calibration_*.png``, ``results/calibration/sigma_fit.csv`` and prints
 the tables quoted in docs/calibration.md.
 """
 
@@ -16,11 +16,12 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import FIGURES, RESULTS, append_row, load_table  # noqa: E402
+from pfsph.campaign import CampaignPaths, ResultsTable
+from pfsph.params import NUMBER_DENSITY, PAPER, SLAB_SIGMA
 
-PAPER_THETA = {0.01: 110.0, 0.02: 80.0, 0.03: 60.0, 0.04: 40.0, 0.05: 25.0}
-PAPER_SIGMA = 0.25
+PATHS = CampaignPaths.beside(__file__)
+
+TABLES = {name: ResultsTable(PATHS.results / f"{name}.csv") for name in ("sigma", "sigma_fit", "contact_angle")}
 
 
 def f(x):
@@ -33,7 +34,7 @@ def f(x):
 def sigma_section(plt):
     from pfsph.analysis.surface_tension import sigma_from_drops
 
-    rows = [r for r in load_table("sigma") if r.get("status") == "ok"]
+    rows = [r for r in TABLES["sigma"].rows() if r.get("status") == "ok"]
     print("\n## sigma per drop")
     print("| case | particles | steps | mu | R | dP (R-h) | sigma (R-h) | sigma (R-1.5h) | n interior | n shell peak (r) | wall s |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -49,7 +50,7 @@ def sigma_section(plt):
               ("-shared-lattice-eq30-s0.078", "eq30 s_ff=0.078", 0.0),
               ("-shared-lattice-eq30-s0.078", "eq30 s_ff=0.078 R>=3", 3.0))
     fits = {}
-    (RESULTS / "sigma_fit.csv").unlink(missing_ok=True)  # redrawn from sigma.csv on every report
+    (PATHS.results / "sigma_fit.csv").unlink(missing_ok=True)  # redrawn from sigma.csv on every report
     for suffix, name, rmin in series:
         sel = [r for r in rows if r["name"].endswith(suffix) and f(r["R_set"]) >= rmin]
         for label, key in (("R-h", ""), ("R-1.5h", "_rv15")):
@@ -65,7 +66,7 @@ def sigma_section(plt):
             # the first series keeps its historical row names
             row_name = f"slope-{label}" if suffix == "-shared-lattice-mu3" else f"slope-{name.replace(' ', '-')}-{label}"
             fit_row = {"name": row_name, "series": name, "r_v": label, "n_drops": fit["n"], **fit}
-            append_row("sigma_fit", fit_row)
+            TABLES["sigma_fit"].append(fit_row)
     panels = [n for n in ("eq30 s_ff=0.078", "eq30 s_ff=0.05", "mu3 s_ff=0.05") if (n, "R-h") in fits]
     if panels:
         fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), squeeze=False)
@@ -78,15 +79,15 @@ def sigma_section(plt):
                 ax.plot(xx, fit["intercept"] + 2 * fit["sigma"] * xx, "-",
                         label=f"sigma = {fit['sigma']:.3f}, intercept {fit['intercept']:.3f}")
             xx = np.linspace(0, ax.get_xlim()[1], 10)
-            ax.plot(xx, 2 * PAPER_SIGMA * xx, "k--", label="2 x 0.25 / R (paper)")
+            ax.plot(xx, 2 * PAPER.sigma * xx, "k--", label="2 x 0.25 / R (paper)")
             ax.set_title(name, fontsize=9)
             ax.set_xlabel("1/R (1/h)")
             ax.set_ylabel("Delta P (virial, eq. 25)")
             ax.legend(fontsize=7)
         fig.tight_layout()
-        fig.savefig(FIGURES / "calibration_laplace.png", dpi=120)
+        fig.savefig(PATHS.figures / "calibration_laplace.png", dpi=120)
     prof = defaultdict(list)
-    path = RESULTS / "sigma_profiles.csv"
+    path = PATHS.results / "sigma_profiles.csv"
     if path.is_file():
         with open(path, newline="") as fh:
             for name, r_, n_ in csv.reader(fh):
@@ -114,12 +115,12 @@ def sigma_section(plt):
             if name in prof:
                 a = np.array(prof[name][-len(prof[name]):])
                 ax.plot(a[:, 0], a[:, 1], label=name)
-        ax.axhline(39.2, color="0.5", lw=0.8, ls="--")
+        ax.axhline(NUMBER_DENSITY, color="0.5", lw=0.8, ls="--")
         ax.set_xlabel("r from drop centre (h)")
         ax.set_ylabel("number density n(r) (1/h^3)")
         ax.legend(fontsize=7)
         fig.tight_layout()
-        fig.savefig(FIGURES / "calibration_density_profile.png", dpi=120)
+        fig.savefig(PATHS.figures / "calibration_density_profile.png", dpi=120)
 
 
 #: advancing and receding runs of one parameter set, held to the tight stationarity test
@@ -158,7 +159,7 @@ def window_tables(rows):
                   f"{abs(ac - rc):.1f} | {0.5 * (ac + rc):.1f} | {leak} |")
         s_sf = np.array([x[0] for x in w])
         centre = np.array([0.5 * (x[1] + x[3]) for x in w])
-        for target in sorted(PAPER_THETA.values(), reverse=True):
+        for target in sorted(PAPER.theta.values(), reverse=True):
             k = np.nonzero((centre[:-1] - target) * (centre[1:] - target) <= 0)[0]
             if len(k):
                 i = k[0]
@@ -169,7 +170,7 @@ def window_tables(rows):
 
 
 def angle_section(plt):
-    rows = [r for r in load_table("contact_angle")]
+    rows = [r for r in TABLES["contact_angle"].rows()]
     print("\n## contact angles")
     print("| case | s_sf | theta cap | theta sections | drift (cap) | leaks max | status |")
     print("|---|---|---|---|---|---|---|")
@@ -187,7 +188,7 @@ def angle_section(plt):
     panels.append(("calibrated: s_ff = 0.078, Bo = 1, held to the tight test (band: window)",
                    [c for pair in WINDOW_PAIRS[:2] for c in pair]))
     fig, axes = plt.subplots(1, 3, figsize=(16, 4.5), sharey=True)
-    ks = sorted(PAPER_THETA)
+    ks = sorted(PAPER.theta)
     for ax, (title, cases) in zip(axes, panels):
         for case in cases:
             sel = [r for r in rows if r["case"] == case and r.get("status") == "ok"]
@@ -204,22 +205,22 @@ def angle_section(plt):
                 w = window(rows, up, down)
                 if w:
                     ax.fill_between([x[0] for x in w], [x[1] for x in w], [x[3] for x in w], alpha=0.15)
-        ax.errorbar(ks, [PAPER_THETA[k] for k in ks], yerr=5, fmt="ks", label="paper (Fig. 5, s_ff = 0.05)")
+        ax.errorbar(ks, [PAPER.theta[k] for k in ks], yerr=5, fmt="ks", label="paper (Fig. 5, s_ff = 0.05)")
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("s_sf")
         ax.legend(fontsize=6)
     axes[0].set_ylabel("static contact angle (deg)")
     fig.tight_layout()
-    fig.savefig(FIGURES / "calibration_contact_angle.png", dpi=120)
+    fig.savefig(PATHS.figures / "calibration_contact_angle.png", dpi=120)
 
 
 def speed_section(plt):
-    sig = [r for r in load_table("sigma") if r.get("status") == "ok" and r["cohesion"] == "shared"
+    sig = [r for r in TABLES["sigma"].rows() if r.get("status") == "ok" and r["cohesion"] == "shared"
            and r.get("eos", "vdw") in ("", "vdw")]
-    ang = [r for r in load_table("contact_angle") if r.get("status") == "ok"]
+    ang = [r for r in TABLES["contact_angle"].rows() if r.get("status") == "ok"]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
     ax = axes[0]
-    slab = {0.05: 0.131, 0.078: 0.253}  # planar slabs (sigma_slab.csv)
+    slab = {0.05: SLAB_SIGMA[0.05], 0.078: 0.253}  # planar slabs (sigma_slab.csv; 0.078 unrounded)
     for s_ff, colour in ((0.05, "C0"), (0.078, "C3")):
         sel = [r for r in sig if f(r["s_ff"]) == s_ff]
         ref = slab[s_ff]
@@ -258,7 +259,7 @@ def speed_section(plt):
     ax.set_xlabel("wall time, both branches (s, 1 core)")
     ax.set_ylabel("mean advancing - receding window (deg)")
     fig.tight_layout()
-    fig.savefig(FIGURES / "calibration_speed_accuracy.png", dpi=120)
+    fig.savefig(PATHS.figures / "calibration_speed_accuracy.png", dpi=120)
 
 
 def main() -> int:
@@ -267,7 +268,7 @@ def main() -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    FIGURES.mkdir(parents=True, exist_ok=True)
+    PATHS.figures.mkdir(parents=True, exist_ok=True)
     sigma_section(plt)
     angle_section(plt)
     speed_section(plt)

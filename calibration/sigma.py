@@ -6,8 +6,8 @@ Runs ``inputs/surface_tension.lmp`` for each case of ``CASES`` (serial, one
 core), measures the virial pressure of eq. 25 inside r_v = R - h and
 r_v = R - 1.5 h over the second half of the run, sigma = R dP / 2, the radial
 number-density profile n(r) of the last frames and whether the drop held
-together, and appends one row per case to ``docs/results/sigma.csv`` (and the
-profile to ``docs/results/sigma_profiles.csv``).  Cases already in the table
+together, and appends one row per case to ``results/calibration/sigma.csv`` (and the
+profile to ``results/calibration/sigma_profiles.csv``).  Cases already in the table
 are skipped.
 """
 
@@ -21,10 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import DENSITY, INPUTS, RESULTS, RUNS, SCALE, Timer, append_row, cores, done  # noqa: E402
+from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
+from pfsph.params import NUMBER_DENSITY, VDW_SCALE
 
-TABLE = "sigma"
+PATHS = CampaignPaths.beside(__file__)
+
+TABLE = ResultsTable(PATHS.results / "sigma.csv")
 
 EQ30 = {"equil": 1000, "mueq": 30.0}
 EQLONG = {"equil": 4000, "mueq": 30.0}
@@ -83,7 +85,7 @@ def relaxed_drop(workdir: Path, radius: float, seed: int = 1) -> Path:
         path, _ = scene.carve_droplet(workdir / "relaxed.data", radius).write(workdir / "drop.data")
         return path
     length = float(np.ceil(2 * radius + 1.0))
-    box = scene.random_box(length, density=DENSITY, seed=seed)
+    box = scene.random_box(length, density=NUMBER_DENSITY, seed=seed)
     box.write(workdir / "random.data")
     deck = scene.relaxation_deck("random.data", "relaxed.data", viscosity=1.0, v_stop=2e-3, max_steps=3000)
     (workdir / "in.relax").write_text(deck)
@@ -155,19 +157,19 @@ def run_case(name: str) -> None:
     radius, cohesion, s, start, steps, *rest = CASES[name]
     mu = rest[0] if rest else 1.0
     extra = rest[1] if len(rest) > 1 else {}
-    work = RUNS / TABLE / name
+    work = PATHS.runs / TABLE.name / name
     data = "drop.data"
     if start == "random":
         data = str(relaxed_drop(work / "relax", radius).relative_to(work))
     every = 100
     variables = {"R": radius, "s": s, "cohesion": cohesion, "steps": steps, "every": every, "equil": 0,
-                 "scale": SCALE, "dump": "drop.dump", "data": data, "start": "data" if start == "random" else "lattice", "mu": mu, **extra}
+                 "scale": VDW_SCALE, "dump": "drop.dump", "data": data, "start": "data" if start == "random" else "lattice", "mu": mu, **extra}
     row = {"name": name, "R_set": radius, "cohesion": cohesion, "s_ff": s, "start": start, "steps": steps, "mu": mu, "every": every,
            "eos": extra.get("eos", "vdw"), "equil": extra.get("equil", 0), "mueq": extra.get("mueq", ""),
            "cores": cores()}
     work.mkdir(parents=True, exist_ok=True)
     deck = work / "surface_tension.lmp"  # a snapshot of the deck as run
-    shutil.copyfile(INPUTS / "surface_tension.lmp", deck)
+    shutil.copyfile(PATHS.inputs / "surface_tension.lmp", deck)
     with Timer() as t:
         try:
             run_deck(deck, work, variables=variables)
@@ -181,7 +183,7 @@ def run_case(name: str) -> None:
             row.update(res)
             if res["largest_cluster_fraction"] < 0.95:
                 status = f"drop broke up (largest cluster {res['largest_cluster_fraction']:.2f} of the fluid)"
-            with open(RESULTS / "sigma_profiles.csv", "a", newline="", encoding="utf-8") as fh:
+            with open(PATHS.results / "sigma_profiles.csv", "a", newline="", encoding="utf-8") as fh:
                 w = csv.writer(fh)
                 for r_, n_ in zip(rc, prof):
                     w.writerow([name, f"{r_:.3f}", f"{n_:.4f}"])
@@ -194,7 +196,7 @@ def run_case(name: str) -> None:
     except Exception:
         row["particles"] = ""
     row["status"] = status
-    append_row(TABLE, row)
+    TABLE.append(row)
     print(name, {k: row[k] for k in row if k in ("sigma", "sigma_rv15", "dP", "wall_s", "status")}, flush=True)
 
 
@@ -205,10 +207,10 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     if args.list:
         for k, v in CASES.items():
-            print(k, v, "done" if done(TABLE, k) else "")
+            print(k, v, "done" if TABLE.done(k) else "")
         return 0
     for name in args.only or CASES:
-        if done(TABLE, name):
+        if TABLE.done(name):
             continue
         run_case(name)
     return 0

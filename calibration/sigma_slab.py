@@ -4,7 +4,7 @@
 
 Runs ``inputs/surface_tension_slab.lmp`` (serial, one core) and averages
 sigma = (Lz/2)[P_zz - (P_xx + P_yy)/2] over the second half of the thermo
-output; one row per case to ``docs/results/sigma_slab.csv`` (skipped if there).
+output; one row per case to ``results/calibration/sigma_slab.csv`` (skipped if there).
 """
 
 from __future__ import annotations
@@ -16,10 +16,12 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import INPUTS, RUNS, SCALE, Timer, append_row, cores, done  # noqa: E402
+from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
+from pfsph.params import VDW_SCALE
 
-TABLE = "sigma_slab"
+PATHS = CampaignPaths.beside(__file__)
+
+TABLE = ResultsTable(PATHS.results / "sigma_slab.csv")
 # name: (cohesion, s_ff, steps)
 CASES = {
     "slab-shared-s0.05": ("shared", 0.05, 4000),
@@ -36,14 +38,14 @@ def run_case(name: str) -> None:
     from pfsph.run import run_deck
 
     cohesion, s, steps = CASES[name]
-    work = RUNS / TABLE / name
+    work = PATHS.runs / TABLE.name / name
     work.mkdir(parents=True, exist_ok=True)
     deck = work / "surface_tension_slab.lmp"
-    shutil.copyfile(INPUTS / "surface_tension_slab.lmp", deck)
+    shutil.copyfile(PATHS.inputs / "surface_tension_slab.lmp", deck)
     row = {"name": name, "cohesion": cohesion, "s_ff": s, "steps": steps, "cores": cores()}
     with Timer() as t:
         try:
-            run_deck(deck, work, variables={"s": s, "cohesion": cohesion, "steps": steps, "scale": SCALE})
+            run_deck(deck, work, variables={"s": s, "cohesion": cohesion, "steps": steps, "scale": VDW_SCALE})
             row["status"] = "ok"
         except Exception as exc:
             row["status"] = f"failed: {exc}"
@@ -56,7 +58,7 @@ def run_case(name: str) -> None:
                    sigma_sem=float(np.std(sig) / np.sqrt(max(len(sig) - 1, 1))),
                    pxx=float(np.mean(th["Pxx"][half:])), pyy=float(np.mean(th["Pyy"][half:])),
                    pzz=float(np.mean(th["Pzz"][half:])), lz=float(th["Lz"][0]), frames=int(len(sig)))
-    append_row(TABLE, row)
+    TABLE.append(row)
     print(name, {k: row.get(k) for k in ("sigma", "sigma_std", "wall_s", "status")}, flush=True)
 
 
@@ -65,7 +67,7 @@ def main(argv=None) -> int:
     p.add_argument("--only", nargs="*")
     args = p.parse_args(argv)
     for name in args.only or CASES:
-        if not done(TABLE, name):
+        if not TABLE.done(name):
             run_case(name)
     return 0
 

@@ -36,7 +36,9 @@ class RunResult:
 
 def find_deck(name: str) -> Path:
     """A file of ``inputs/`` (deck or include file): the working directory's, else the installed copy."""
-    for base in (Path.cwd(), Path(__file__).resolve().parent):
+    here = Path(__file__).resolve().parent
+    # the working directory, the installed package (pfsph/inputs), the checkout of an editable install
+    for base in (Path.cwd(), here, here.parents[1]):
         path = base / "inputs" / name
         if path.is_file():
             return path
@@ -60,7 +62,7 @@ def lmp_command(nprocs: int = 1) -> list[str]:
 
 
 def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress=False,
-             log_name="log.lammps", timeout=None) -> RunResult:
+             log_name="log.lammps", timeout=None, params="calibrated") -> RunResult:
     """Run ``lmp -in deck`` in ``workdir``.
 
     Parameters
@@ -81,6 +83,10 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
         LAMMPS log file name inside ``workdir``.
     timeout : float, optional
         Seconds before the run is stopped.
+    params : str, optional
+        Model parameter set whose include file (``inputs/params_<params>.lmp``, written from
+        :mod:`pfsph.params`) is passed as ``-var params PATH``: ``calibrated`` (default) or ``paper``.
+        A ``params`` entry in ``variables`` wins; ``None`` passes none.
 
     Returns
     -------
@@ -97,7 +103,12 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     cmd = lmp_command(nprocs) + ["-in", str(deck), "-log", log_name, "-nocite"]
-    for name, value in (variables or {}).items():
+    variables = dict(variables or {})
+    if params is not None and "params" not in variables:
+        from .params import include_path
+
+        variables["params"] = include_path(params)
+    for name, value in variables.items():
         cmd += ["-var", str(name), str(value)]
 
     bar = None
