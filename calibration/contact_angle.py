@@ -142,7 +142,7 @@ def make_scene(work: Path, radius: float, box: float, thickness: float, wall_den
     return work / "sessile.data"
 
 
-def analyse_stage(dump: Path) -> dict:
+def analyze_stage(dump: Path) -> dict:
     from pfsph.analysis.contact_angle import ContactAngle
     from pfsph.dumpio import open_dump
 
@@ -221,7 +221,7 @@ def run_case(name: str) -> None:
             row["status"] = status
         else:
             try:
-                row.update(analyse_stage(dump))
+                row.update(analyze_stage(dump))
                 row["status"] = status
             except Exception as exc:  # failure of the measurement is a result (e.g. drop spread off)
                 row["status"] = f"analysis failed: {type(exc).__name__}: {exc}"
