@@ -24,6 +24,7 @@ Examples
 from dataclasses import asdict, dataclass
 
 from .errors import ParameterError
+from .params import PAPER
 
 #: Dimensions as exponents of (mass, length, time).
 DIMENSIONS = {
@@ -68,13 +69,13 @@ SI_NAMES = {
 }
 
 #: Paper values: domain length 128 h = 45.7 mm.
-PAPER_DOMAIN_LENGTH_H = 128.0
+PAPER_DOMAIN_LENGTH_H = PAPER.domain[0]
 PAPER_DOMAIN_LENGTH_M = 45.7e-3
 #: Paper values: model time 1800 = 116.25 ms.
 PAPER_TIME_MODEL = 1800.0
 PAPER_TIME_S = 116.25e-3
 #: Paper values: number density 39.2 per h^3 (m = 1) stands for water.
-PAPER_NUMBER_DENSITY = 39.2
+PAPER_NUMBER_DENSITY = PAPER.number_density
 WATER_DENSITY_SI = 1000.0
 
 
