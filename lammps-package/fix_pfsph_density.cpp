@@ -1,6 +1,15 @@
 /* ----------------------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
+   SPDX-License-Identifier: GPL-2.0-only
+   Copyright (C) the pfsph contributors
 
+   This file is part of pfsph.  You may use, change and share it under the
+   terms of the GNU General Public License version 2 only (not any later
+   version); it comes with no warranty of any kind.  The licence is declared
+   in the project's pyproject.toml.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    fix pfsph/density: summation density (Kordilla et al. 2013, eq. 16) and
    pressure from the van der Waals (eq. 17) or a linear equation of state.
 ------------------------------------------------------------------------- */
@@ -64,6 +73,7 @@ FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Fix pfsph/density expects 'eos vdw ...' or 'eos linear ...', not '{}'",
                arg[3]);
 
+  bool p0_given = false;
   int iarg = 4;
   if (strcmp(arg[iarg], "vdw") == 0) {
     if (iarg + 4 > narg) error->all(FLERR, "Fix pfsph/density eos vdw needs kT a b");
@@ -75,13 +85,6 @@ FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
     if (eos.a < 0.0) error->all(FLERR, "Fix pfsph/density eos vdw a must be >= 0, not {}", eos.a);
     if (eos.b < 0.0) error->all(FLERR, "Fix pfsph/density eos vdw b must be >= 0, not {}", eos.b);
     iarg += 4;
-    if (iarg < narg && strcmp(arg[iarg], "scale") == 0) {
-      if (iarg + 2 > narg) error->all(FLERR, "Fix pfsph/density keyword scale needs a value");
-      eos.scale = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (eos.scale <= 0.0)
-        error->all(FLERR, "Fix pfsph/density eos vdw scale must be > 0, not {}", eos.scale);
-      iarg += 2;
-    }
   } else if (strcmp(arg[iarg], "linear") == 0) {
     if (iarg + 3 > narg) error->all(FLERR, "Fix pfsph/density eos linear needs c rho0");
     eos.kind = PfsphEquationOfState::LINEAR;
@@ -91,9 +94,16 @@ FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
     if (eos.rho0 <= 0.0)
       error->all(FLERR, "Fix pfsph/density eos linear rho0 must be > 0, not {}", eos.rho0);
     iarg += 3;
-    // optional background pressure p0: a number, not a keyword
-    if (iarg < narg && strcmp(arg[iarg], "constant") != 0) {
+    // deprecated form 'eos linear c rho0 P0': a bare number right after rho0 is p0.
+    // Anything else is read as a keyword, so a mistyped keyword is named as such.
+    if (iarg < narg && utils::is_double(arg[iarg])) {
       eos.p0 = utils::numeric(FLERR, arg[iarg], false, lmp);
+      p0_given = true;
+      if (comm->me == 0)
+        error->warning(FLERR,
+                       "Fix pfsph/density: a bare p0 after rho0 is deprecated; write "
+                       "'eos linear {} {} p0 {}'",
+                       arg[iarg - 2], arg[iarg - 1], arg[iarg]);
       iarg += 1;
     }
   } else {
@@ -101,8 +111,27 @@ FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
                arg[iarg]);
   }
 
+  // keywords, in any order; one given more than once: the last one counts
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "constant") == 0) {
+    if (strcmp(arg[iarg], "scale") == 0) {
+      if (eos.kind != PfsphEquationOfState::VDW)
+        error->all(FLERR, "Fix pfsph/density keyword scale belongs to eos vdw, not eos linear");
+      if (iarg + 2 > narg) error->all(FLERR, "Fix pfsph/density keyword scale needs a value");
+      eos.scale = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (eos.scale <= 0.0)
+        error->all(FLERR, "Fix pfsph/density eos vdw scale must be > 0, not {}", eos.scale);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "p0") == 0) {
+      if (eos.kind != PfsphEquationOfState::LINEAR)
+        error->all(FLERR, "Fix pfsph/density keyword p0 belongs to eos linear, not eos vdw");
+      if (iarg + 2 > narg) error->all(FLERR, "Fix pfsph/density keyword p0 needs a value");
+      if (p0_given)
+        error->all(FLERR,
+                   "Fix pfsph/density eos linear: p0 is given twice (a bare number after rho0 "
+                   "and keyword p0); keep 'p0 P0' only");
+      eos.p0 = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "constant") == 0) {
       if (iarg + 3 > narg) error->all(FLERR, "Fix pfsph/density keyword constant needs GROUP RHO");
       constant_group = group->find(arg[iarg + 1]);
       if (constant_group < 0)
@@ -111,16 +140,18 @@ FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
       constant_rho = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
       if (constant_rho <= 0.0)
         error->all(FLERR, "Fix pfsph/density constant density must be > 0, not {}", constant_rho);
-      if (eos.singular(constant_rho))
-        error->all(FLERR,
-                   "Fix pfsph/density constant density {} is beyond the van der Waals limit "
-                   "scale/b = {}",
-                   constant_rho, eos.scale / eos.b);
       iarg += 3;
     } else {
-      error->all(FLERR, "Unknown fix pfsph/density keyword '{}'", arg[iarg]);
+      error->all(FLERR, "Unknown fix pfsph/density keyword '{}' (expected {} or constant)",
+                 arg[iarg], eos.kind == PfsphEquationOfState::VDW ? "scale" : "p0");
     }
   }
+  // after all keywords: scale may follow constant
+  if (constant_groupbit && eos.singular(constant_rho))
+    error->all(FLERR,
+               "Fix pfsph/density constant density {} is beyond the van der Waals limit "
+               "scale/b = {}",
+               constant_rho, eos.scale / eos.b);
 
   peratom_flag = 1;
   size_peratom_cols = 2;

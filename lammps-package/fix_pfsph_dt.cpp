@@ -1,6 +1,15 @@
 /* ----------------------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
+   SPDX-License-Identifier: GPL-2.0-only
+   Copyright (C) the pfsph contributors
 
+   This file is part of pfsph.  You may use, change and share it under the
+   terms of the GNU General Public License version 2 only (not any later
+   version); it comes with no warranty of any kind.  The licence is declared
+   in the project's pyproject.toml.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    fix pfsph/dt: dt = min of
      cv  * min_i h / (3 |v_i|)                    (eq. 20)
      ca  * min_i sqrt(h / (3 |a_i|))              (eq. 21)

@@ -1,6 +1,15 @@
 /* ----------------------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
+   SPDX-License-Identifier: GPL-2.0-only
+   Copyright (C) the pfsph contributors
 
+   This file is part of pfsph.  You may use, change and share it under the
+   terms of the GNU General Public License version 2 only (not any later
+   version); it comes with no warranty of any kind.  The licence is declared
+   in the project's pyproject.toml.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    pair_style pfsph: Kordilla, Tartakovsky & Geyer (2013), eqs. 13 and 15.
 
    Force on atom i from atom j (r = r_i - r_j, e = r/|r|):
@@ -95,7 +104,7 @@ void PairPfsph::compute(int eflag, int vflag)
     const double vxtmp = v[i][0], vytmp = v[i][1], vztmp = v[i][2];
     const double mi = rmass ? rmass[i] : mass[itype];
     const double inv_rhoi = inv_rho[i];
-    const double pressure_i = p_rho2[i];
+    const double p_rho2_i = p_rho2[i];
     const double *s_i = s[itype];
     const double *mu_i = mu[itype];
     const double *coh1_i = coh1[itype];
@@ -128,7 +137,7 @@ void PairPfsph::compute(int eflag, int vflag)
       const double w2 = w2_is_w ? w : PFSPH::kernel_shape(kernel2.q_per_r * r);
       const double fcohesion =
           coh1_i[jtype] * PFSPH::kernel_shape(kernel1.q_per_r * r) + coh2_i[jtype] * w2;
-      const double fpair = (fcohesion - mimj_dwdr * (pressure_i + p_rho2[j])) * rinv;
+      const double fpair = (fcohesion - mimj_dwdr * (p_rho2_i + p_rho2[j])) * rinv;
       const double fvisc = 2.0 * mu_i[jtype] * mimj_dwdr * rinv * inv_rhoi * inv_rho[j];
 
       const double fx = delx * fpair + fvisc * (vxtmp - v[j][0]);
@@ -368,9 +377,9 @@ double PairPfsph::single(int i, int j, int itype, int jtype, double rsq, double,
   const double *rmass = atom->rmass;
   const double mi = rmass ? rmass[i] : mass[itype];
   const double mj = rmass ? rmass[j] : mass[jtype];
-  const double pressure_term =
+  const double p_rho2_sum =
       fields[i][1] / (fields[i][0] * fields[i][0]) + fields[j][1] / (fields[j][0] * fields[j][0]);
-  fforce = (cohesion_force(itype, jtype, r) - mi * mj * kernel.derivative(r) * pressure_term) / r;
+  fforce = (cohesion_force(itype, jtype, r) - mi * mj * kernel.derivative(r) * p_rho2_sum) / r;
   return cohesion_energy(itype, jtype, r);
 }
 

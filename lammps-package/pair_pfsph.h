@@ -1,6 +1,15 @@
 /* -*- c++ -*- ----------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
+   SPDX-License-Identifier: GPL-2.0-only
+   Copyright (C) the pfsph contributors
 
+   This file is part of pfsph.  You may use, change and share it under the
+   terms of the GNU General Public License version 2 only (not any later
+   version); it comes with no warranty of any kind.  The licence is declared
+   in the project's pyproject.toml.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    pair_style pfsph: the momentum equation of Kordilla, Tartakovsky & Geyer
    (2013), eq. 13 - SPH pressure gradient, Morris viscosity and the pairwise
    cohesion/adhesion force F_ij of eq. 15.  Density and pressure come from

@@ -1,6 +1,15 @@
 /* -*- c++ -*- ----------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
+   SPDX-License-Identifier: GPL-2.0-only
+   Copyright (C) the pfsph contributors
 
+   This file is part of pfsph.  You may use, change and share it under the
+   terms of the GNU General Public License version 2 only (not any later
+   version); it comes with no warranty of any kind.  The licence is declared
+   in the project's pyproject.toml.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    The fourth-order (quintic) kernel of Kordilla, Tartakovsky & Geyer (2013),
    eq. 5.  This header is the one C++ implementation of the kernel; every
    pfsph style uses it.

@@ -1,6 +1,15 @@
 /* -*- c++ -*- ----------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
+   SPDX-License-Identifier: GPL-2.0-only
+   Copyright (C) the pfsph contributors
 
+   This file is part of pfsph.  You may use, change and share it under the
+   terms of the GNU General Public License version 2 only (not any later
+   version); it comes with no warranty of any kind.  The licence is declared
+   in the project's pyproject.toml.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    The few LAMMPS calls whose spelling changed between the LAMMPS versions
    pfsph is built against.  PFSPH_LAMMPS_VERSION_NUMBER (YYYYMMDD) comes
    from the build (CMakeLists.txt or cmake/pfsph-in-tree.cmake).

@@ -1,6 +1,15 @@
 /* ----------------------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
+   SPDX-License-Identifier: GPL-2.0-only
+   Copyright (C) the pfsph contributors
 
+   This file is part of pfsph.  You may use, change and share it under the
+   terms of the GNU General Public License version 2 only (not any later
+   version); it comes with no warranty of any kind.  The licence is declared
+   in the project's pyproject.toml.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    pfsphplugin.so: the file LAMMPS loads (`plugin load`, LAMMPS_PLUGIN_PATH).
    It is a small loader that depends on nothing of LAMMPS but two functions
    whose binary interface is the same in every LAMMPS version with plugins:

@@ -1,6 +1,15 @@
 /* ----------------------------------------------------------------------
    pfsph - pairwise-force SPH for LAMMPS
+   SPDX-License-Identifier: GPL-2.0-only
+   Copyright (C) the pfsph contributors
 
+   This file is part of pfsph.  You may use, change and share it under the
+   terms of the GNU General Public License version 2 only (not any later
+   version); it comes with no warranty of any kind.  The licence is declared
+   in the project's pyproject.toml.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    Style registration, in pfsphstyles.so next to pfsphplugin.so.  Called
    by the loader (pfsph_plugin.cpp) only after it has checked that the
    LAMMPS loading it is the version this library was compiled against.

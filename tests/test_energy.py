@@ -110,7 +110,7 @@ def test_negative_control_without_eos_energy(runs):
         # linear EOS with background pressure: u = c^2 ln rho + (c^2 rho0 - p0)/rho
         (
             "eos vdw 1.6 3.0 0.3333333333 scale 16.9975",
-            "eos linear 1.0 39.2 0.1",
+            "eos linear 1.0 39.2 p0 0.1",
         ),
     ],
     ids=["cohesion_each", "eos_linear"],

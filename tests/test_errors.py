@@ -124,6 +124,68 @@ CASES = {
         dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 17 smooth 2"),
         [r"Unknown fix pfsph/density keyword 'smooth'"],
     ),
+    # a mistyped keyword is named as a keyword, not read as a number (p0)
+    "linear_mistyped_keyword": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 constnt all 39.2"),
+        [r"Unknown fix pfsph/density keyword 'constnt' \(expected p0 or constant\)"],
+    ),
+    "linear_mistyped_keyword_after_p0": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 p0 0.5 constnt all 39.2"),
+        [r"Unknown fix pfsph/density keyword 'constnt'"],
+    ),
+    "linear_mistyped_keyword_after_bare_p0": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 0.5 constnt all 39.2"),
+        [r"Unknown fix pfsph/density keyword 'constnt'"],
+    ),
+    "linear_mistyped_p0": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 po 0.5"),
+        [r"Unknown fix pfsph/density keyword 'po'"],
+    ),
+    "vdw_mistyped_keyword": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scael 16.9975"),
+        [r"Unknown fix pfsph/density keyword 'scael' \(expected scale or constant\)"],
+    ),
+    "vdw_scale_without_keyword": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 16.9975"),
+        [r"Unknown fix pfsph/density keyword '16.9975'"],
+    ),
+    "linear_extra_number": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 0.5 0.7"),
+        [r"Unknown fix pfsph/density keyword '0.7'"],
+    ),
+    "linear_p0_without_value": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 p0"),
+        [r"keyword p0 needs a value"],
+    ),
+    "linear_p0_non_numeric": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 p0 abc"),
+        [r"Expected floating point parameter instead of 'abc'"],
+    ),
+    "linear_p0_twice": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 0.5 p0 0.5"),
+        [r"p0 is given twice"],
+    ),
+    "vdw_p0": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 17 p0 0.5"),
+        [r"keyword p0 belongs to eos linear, not eos vdw"],
+    ),
+    "linear_scale": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 scale 17"),
+        [r"keyword scale belongs to eos vdw, not eos linear"],
+    ),
+    "vdw_scale_without_value": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale"),
+        [r"keyword scale needs a value"],
+    ),
+    "constant_without_values": (
+        dict(dens="fix dens all pfsph/density eos linear 1.0 39.2 constant all"),
+        [r"keyword constant needs GROUP RHO"],
+    ),
+    # keywords come in any order: the limit is checked with the final scale
+    "constant_density_singular_scale_after": (
+        dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 constant all 39.2 scale 1"),
+        [r"constant density 39.2 is beyond the van der Waals limit scale/b = 3"],
+    ),
     "constant_group_missing": (
         dict(dens="fix dens all pfsph/density eos vdw 1.6 3.0 0.3333 scale 17 constant nowhere 39.2"),
         [r"constant: group 'nowhere' does not exist"],
@@ -200,6 +262,44 @@ def test_bad_input(case, tmp_path):
     message = _run_bad(deck(**dict(changes)), tmp_path)
     for pattern in patterns:
         assert re.search(pattern, message), f"{pattern!r} not in {message!r}"
+
+
+def _density_and_pressure(dens, tmp_path):
+    """run 0 with fix line ``dens``: (the run, dumped density and pressure)."""
+    text = deck(
+        dens=dens,
+        insert=[
+            ("run", "dump d all custom 1 p.txt id f_dens[1] f_dens[2]\ndump_modify d format float %.17g")
+        ],
+        run="run 0",
+    )
+    run = run_lammps(text, tmp_path, timeout=60)
+    frame = read_dump(tmp_path / "p.txt")
+    return run, frame["f_dens[1]"], frame["f_dens[2]"]
+
+
+def test_linear_p0_keyword_and_deprecated_bare_number(tmp_path):
+    # 'p0 P0' is the syntax; a bare number after rho0 still means p0 (the
+    # reference tests write it so) but warns.  Both give P = c^2 (rho - rho0) + p0.
+    fix = "fix dens all pfsph/density eos linear 1.0 39.2"
+    kw_run, rho, p_kw = _density_and_pressure(f"{fix} p0 0.5", tmp_path / "keyword")
+    bare_run, rho_bare, p_bare = _density_and_pressure(f"{fix} 0.5", tmp_path / "bare")
+    np.testing.assert_array_equal(rho_bare, rho)
+    np.testing.assert_array_equal(p_bare, p_kw)
+    np.testing.assert_allclose(p_kw, 1.0 * (rho - 39.2) + 0.5, rtol=0, atol=1e-12)
+    assert "deprecated" not in kw_run.output
+    warning = r"WARNING: .*bare p0 after rho0 is deprecated; write 'eos linear 1.0 39.2 p0 0.5'"
+    assert re.search(warning, bare_run.output), bare_run.output[-2000:]
+
+
+def test_density_keywords_in_any_order(tmp_path):
+    # scale may follow constant; same densities and pressures either way
+    eos = "fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333"
+    _, rho_a, p_a = _density_and_pressure(f"{eos} scale 16.9975 constant all 39.2", tmp_path / "a")
+    _, rho_b, p_b = _density_and_pressure(f"{eos} constant all 39.2 scale 16.9975", tmp_path / "b")
+    np.testing.assert_array_equal(rho_a, np.full_like(rho_a, 39.2))
+    np.testing.assert_array_equal(rho_b, rho_a)
+    np.testing.assert_array_equal(p_b, p_a)
 
 
 SINGULAR_RE = re.compile(
