@@ -12,7 +12,6 @@ from __future__ import annotations
 import csv
 import sys
 from collections import defaultdict
-from pathlib import Path
 
 import numpy as np
 

@@ -1,12 +1,15 @@
 """Scenes: drops, walls, films, placement, data files and JSON metadata."""
 
 import json
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from pfsph import scene
-from pfsph.errors import ParameterError
+from pfsph import params, roughness, scene
+from pfsph.dumpio import read_data
+from pfsph.errors import DumpError, ParameterError
 
 
 def test_droplet_radius_and_density():
@@ -54,7 +57,7 @@ def test_rough_wall_hurst_and_rms(zeta):
     w = scene.rough_wall(16.0, 16.0, zeta, rms=0.4, seed=7)
     top, dx, dy = _top_heights(w)
     p = w.metadata["parameters"]
-    measured = scene.measure_hurst(top, dx, dy, p["lambda_min"], p["lambda_max"], "psd")
+    measured = roughness.measure_hurst(top, dx, dy, p["lambda_min"], p["lambda_max"], "psd")
     assert measured == pytest.approx(zeta, abs=0.05)
     assert w.metadata["measured"]["hurst_psd"] == pytest.approx(zeta, abs=0.05)
     assert top.std() == pytest.approx(0.4, rel=1e-6)
@@ -120,7 +123,7 @@ def test_place_droplet_resting_and_gap(tmp_path):
     assert doc["drop"]["seed"] == 4 and doc["pfsph_version"]
     text = data.read_text()
     assert "Masses" in text and "Atoms # atomic" in text and "2 atom types" in text
-    back = scene.read_data(data)
+    back = read_data(data)
     assert back.counts() == rest.counts()
     np.testing.assert_allclose(back.box, rest.box)
 
@@ -142,14 +145,40 @@ def test_gravity_vector_eq23():
         scene.gravity_vector(1.0, 120.0)
 
 
-def test_relaxation_deck_and_carving(tmp_path):
+def _deck_variables(text):
+    return dict(re.findall(r"^variable\s+(\w+)\s+index\s+(\S+)", text, flags=re.M))
+
+
+def test_relaxation_deck_sets_the_variables_of_the_inputs_deck(tmp_path):
+    deck = scene.relaxation_deck("bulk.data", "relaxed.data", viscosity=0.5, v_stop=2e-4, max_steps=300,
+                                 check_every=50, dt0=2e-3, mass=1.5, density=30.0)
+    assert _deck_variables(deck) == {
+        "data_in": "bulk.data", "data_out": "relaxed.data", "mu": "0.5", "v_stop": "0.0002",
+        "max_steps": "300", "check_every": "50", "dt0": "0.002", "mass": "1.5", "rho0": "30",
+        "params": str(params.include_path("calibrated").resolve())}
+    include = re.search(r"^include\s+(\S+)$", deck, flags=re.M)
+    included = Path(include.group(1))
+    assert included.is_absolute() and included.name == "relax_random_fluid.lmp"
+    text = included.read_text()
+    # every variable the wrapper sets is one the deck (or its model-set include) defines; the deck uses its own
+    own = _deck_variables(text)
+    model_set = _deck_variables(params.include_path("calibrated").read_text())
+    assert set(_deck_variables(deck)) <= set(own) | set(model_set)
+    for name in set(own) | {"rho0", "cohesion"}:
+        assert "${" + name + "}" in text
+    for line in ("pair_coeff      * * 0.0 ${mu}", "fix             dens all pfsph/density eos linear ${c} ${rho0}",
+                 "boundary        p p p", "comm_modify     vel yes", "fix             dt all pfsph/dt",
+                 "fix             stop all halt ${check_every} v_vmax < ${v_stop} error continue"):
+        assert line in text
+    # the defaults are the library's
+    assert _deck_variables(scene.relaxation_deck("a", "b"))["rho0"] == f"{params.NUMBER_DENSITY:g}"
+    with pytest.raises(ParameterError, match="viscosity"):
+        scene.relaxation_deck("a", "b", viscosity=0.0)
+
+
+def test_carving(tmp_path):
     box = scene.random_box(6.0, seed=5)
     data, _ = box.write(tmp_path / "bulk.data")
-    deck = scene.relaxation_deck(str(data), "relaxed.data", viscosity=0.5)
-    for line in ("pair_style      pfsph 1.0 cohesion shared", "pair_coeff      * * 0.0 0.5",
-                 "fix             dens all pfsph/density eos linear 1.0 39.2", "comm_modify     vel yes",
-                 "fix             dt all pfsph/dt", "boundary        p p p"):
-        assert line in deck
     drop = scene.carve_droplet(data, 2.0)
     assert drop.n_fluid == pytest.approx(39.2 * 4 / 3 * np.pi * 8, rel=0.1)
     assert np.linalg.norm(drop.positions, axis=1).max() <= 2.0
@@ -157,10 +186,36 @@ def test_relaxation_deck_and_carving(tmp_path):
         scene.carve_droplet(box, 3.5)
 
 
-def test_read_data_errors(tmp_path):
-    bad = tmp_path / "bad.data"
-    bad.write_text("not a data file\n")
-    with pytest.raises(ValueError, match="bad.data"):
-        scene.read_data(bad)
-    with pytest.raises(ValueError, match="does not exist"):
-        scene.read_data(tmp_path / "missing.data")
+def test_carve_droplet_from_missing_file(tmp_path):
+    with pytest.raises(DumpError, match="does not exist"):
+        scene.carve_droplet(tmp_path / "missing.data", 1.0)
+
+
+def test_declared_fields_are_set_and_carried():
+    flat = scene.flat_wall(8.0, 8.0, density=30.0)
+    rough = scene.rough_wall(8.0, 8.0, 0.5, 0.3, seed=1)
+    assert flat.height_map is None and flat.density == 30.0 and flat.film is None
+    assert rough.height_map.shape == tuple(rough.metadata["parameters"]["grid"])
+    np.testing.assert_allclose(rough.height_map.max(), rough.metadata["wall_top"])
+    wet = scene.prewet(rough, 0.3, density=35.0, seed=1)
+    assert wet.height_map is rough.height_map and wet.density == rough.density
+    assert wet.film == {"thickness": 0.3, "density": 35.0, "layers": 1, "n_particles": wet.n_fluid, "seed": 1}
+    on = scene.place_droplet(wet, scene.droplet(radius=1.5, seed=2))
+    assert on.film == wet.film and on.height_map is rough.height_map and on.density == rough.density
+    # the drop rests one spacing of the wall's density above the film
+    lowest = on.metadata["placement"]["lowest_drop_z"]
+    assert on.metadata["placement"]["clearance"] == pytest.approx(params.spacing(rough.density))
+    assert lowest > rough.height_map.min() + 0.3
+    # the JSON records the film at the top and in the wall's record
+    info = on.info()
+    assert info["film"] == wet.film and info["wall"]["film"] == wet.film
+    assert scene.droplet(radius=1.0, density=20.0).density == 20.0
+    assert scene.random_box(3.0, density=25.0).density == 25.0
+
+
+def test_the_model_numbers_come_from_params():
+    assert (scene.FLUID, scene.WALL) == (params.FLUID_TYPE, params.WALL_TYPE)
+    assert scene.spacing is params.spacing
+    assert not hasattr(scene, "PAPER_DENSITY")
+    d = scene.droplet(radius=2.0)
+    assert d.metadata["parameters"]["density"] == params.NUMBER_DENSITY == d.density

@@ -1,7 +1,9 @@
 """End to end: toolkit scenes and decks run in LAMMPS, measurements read them back.
 
 * the paper's pre-relaxation deck (random start, s = 0, high viscosity) made by
-  ``pfsph scene relax-deck`` runs and lowers the particle speeds;
+  ``pfsph scene relax-deck`` runs and lowers the particle speeds, and
+  ``inputs/relax_random_fluid.lmp`` run by itself with the same ``-var`` values
+  relaxes to the same particles;
 * a small free drop from ``inputs/surface_tension.lmp`` gives a finite, positive
   surface tension for ``cohesion shared``, the same through the Python API and
   the ``pfsph analyze surface-tension`` command.
@@ -11,16 +13,16 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 from conftest import REPO, VENV_BIN, parse_thermo
 
+from pfsph import params, scene
 from pfsph.analysis.surface_tension import SurfaceTension
-from pfsph.dumpio import STRESS_COLUMNS, open_dump
-from pfsph.run import run_deck
+from pfsph.dumpio import STRESS_COLUMNS, open_dump, read_data
+from pfsph.run import find_deck, run_deck
 
 
 def test_relaxation_deck_runs_and_damps(tmp_path):
@@ -35,6 +37,19 @@ def test_relaxation_deck_runs_and_damps(tmp_path):
     # random placement gives large pressure-driven speeds that the viscosity damps
     assert np.all(np.isfinite(vmax))
     assert vmax[-1] < 0.5 * vmax.max()
+
+
+def test_relaxation_deck_is_the_inputs_deck(tmp_path):
+    settings = {"viscosity": 0.8, "max_steps": 100, "check_every": 50, "v_stop": 1e-9}
+    scene.random_box(3.0, seed=7).write(tmp_path / "random.data")
+    (tmp_path / "in.relax").write_text(scene.relaxation_deck("random.data", "wrapped.data", **settings))
+    run_deck(tmp_path / "in.relax", tmp_path, timeout=300, log_name="log.wrapped")
+    alone = {"data_in": "random.data", "data_out": "alone.data", "mu": 0.8, "max_steps": 100,
+             "check_every": 50, "v_stop": 1e-9, "params": params.include_path("calibrated").resolve()}
+    run_deck(find_deck("relax_random_fluid.lmp"), tmp_path, variables=alone, timeout=300, log_name="log.alone")
+    wrapped, by_itself = read_data(tmp_path / "wrapped.data"), read_data(tmp_path / "alone.data")
+    np.testing.assert_array_equal(wrapped.positions, by_itself.positions)
+    assert not np.array_equal(wrapped.positions, read_data(tmp_path / "random.data").positions)
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,7 @@ import numpy as np
 from scipy import integrate, optimize
 
 from pfsph.eos import Linear, VanDerWaals
-from pfsph.kernel import alpha, kernel, kernel_dr, w  # noqa: F401  (kernel_dr: used by readers of this script)
+from pfsph.kernel import alpha, kernel, w
 from pfsph.params import PAPER
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))

@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from .eos import VanDerWaals, vdw_zero_pressure_scale
-from .errors import ParameterError
+from .errors import ParameterError, check_positive
 
 #: Number density of the paper, particles per h^3 (= mass density, m = 1).
 NUMBER_DENSITY = 39.2
@@ -40,12 +40,7 @@ WALL_TYPE = 2
 
 def spacing(density: float = NUMBER_DENSITY) -> float:
     """Mean particle spacing ``a = n**(-1/3)`` (h) at number density ``density`` (1/h^3)."""
-    try:
-        n = float(density)
-    except (TypeError, ValueError):
-        raise ParameterError(f"density must be a number, got {density!r}") from None
-    if not (math.isfinite(n) and n > 0):
-        raise ParameterError(f"density must be positive and finite, got {density!r}")
+    n = check_positive("density", density)
     return n ** (-1.0 / 3.0)
 
 
