@@ -1,12 +1,25 @@
 """Exceptions raised by the pfsph toolkit.
 
-Every error the toolkit raises on bad input subclasses :class:`ValueError`, so
-callers can catch them all at once, and names the offending value.
+Every error the toolkit raises on bad input subclasses :class:`PfsphError` (a
+:class:`ValueError`), so callers can catch them all at once, and names the
+offending value.  The ``pfsph`` command catches exactly these: it prints
+``error: <message>`` and exits with status 2; any other exception is a bug and
+keeps its traceback.
 """
+
+import math
 
 
 class PfsphError(ValueError):
     """Base class of all input errors of the pfsph toolkit."""
+
+
+class UsageError(PfsphError):
+    """Command-line options that do not go together (e.g. ``--hurst`` for a flat wall)."""
+
+
+class MissingFileError(PfsphError, FileNotFoundError):
+    """A file the toolkit needs (input deck, driver, results folder, output folder) does not exist."""
 
 
 class ParameterError(PfsphError):
@@ -31,3 +44,14 @@ class DropNotOnWallError(PfsphError):
 
 class FitError(PfsphError):
     """A fit has too few points or is ill-conditioned."""
+
+
+def check_positive(name, value):
+    """``value`` as a float, or a :class:`~pfsph.errors.ParameterError` naming ``name`` if not positive and finite."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a number, got {value!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise ParameterError(f"{name} must be positive and finite, got {value!r}")
+    return v
