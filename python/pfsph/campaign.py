@@ -145,17 +145,25 @@ def summary(path: str | Path) -> dict:
     -------
     dict
         ``table``, ``rows``, ``status`` (count per value of the ``status`` column, ``"-"`` where a table has
-        none), ``wall_s`` (sum of the ``wall_s`` or ``wall_s_case`` column, s) and ``core_hours``
+        none), ``wall_s`` (sum of the ``wall_s`` column, s; a table with one row per stage of a case counts
+        its ``wall_s_case`` once per ``case``) and ``core_hours``
         (``wall_s * cores / 3600`` summed row by row; ``cores`` defaults to 1).
     """
     table = ResultsTable(path)
     rows = table.rows()
     status: dict[str, int] = {}
     wall = core_s = 0.0
+    counted_cases = set()
     for row in rows:
         key = row.get("status") or "-"
         status[key] = status.get(key, 0) + 1
-        seconds = _number(row.get("wall_s") or row.get("wall_s_case"))
+        if row.get("wall_s"):
+            seconds = _number(row["wall_s"])
+        elif row.get("case") not in counted_cases:  # one run per case, its cost on each of its stage rows
+            counted_cases.add(row.get("case"))
+            seconds = _number(row.get("wall_s_case"))
+        else:
+            seconds = 0.0
         wall += seconds
         core_s += seconds * (_number(row.get("cores")) or 1.0)
     return {"table": str(table.path), "rows": len(rows), "status": status, "wall_s": wall,
