@@ -25,17 +25,35 @@ TABLE = "sigma_pressure_shells"
 
 
 def shell_pressures(dump: Path, radius: float, edges) -> list[tuple[float, float, float, int]]:
+    """Virial pressure in shells about the main drop's centre of mass, over the second half of the frames.
+
+    Parameters
+    ----------
+    dump : pathlib.Path
+        Dump of ``inputs/surface_tension.lmp`` with the stress columns.
+    radius : float
+        Drop radius, h (unused; the shells are ``edges``).
+    edges : sequence of float
+        Shell boundaries, h.
+
+    Returns
+    -------
+    list of tuple
+        ``(r_lo, r_hi, P, particles)`` per shell: h, h, pressure units, mean count per frame.
+    """
+    from pfsph.analysis.drop import FLUID_SELECTION, main_drop, select_atoms
     from pfsph.dumpio import STRESS_COLUMNS, open_dump
 
     u = open_dump(dump, columns=STRESS_COLUMNS)
+    fluid = select_atoms(u, FLUID_SELECTION, "fluid")
     nf = u.trajectory.n_frames
     sums = np.zeros(len(edges) - 1)
     counts = np.zeros(len(edges) - 1)
     frames = 0
     for ts in u.trajectory[nf // 2:]:
-        pos = u.atoms.positions.astype(float)
-        r = np.linalg.norm(pos - pos.mean(axis=0), axis=1)
-        trace = sum(np.asarray(ts.data[c], dtype=float) for c in STRESS_COLUMNS)
+        drop = main_drop(fluid, ts.dimensions[:3])
+        r = np.linalg.norm(drop.positions - drop.com, axis=1)
+        trace = sum(np.asarray(ts.data[c], dtype=float)[fluid.indices][drop.mask] for c in STRESS_COLUMNS)
         k = np.digitize(r, edges) - 1
         ok = (k >= 0) & (k < len(edges) - 1)
         sums += np.bincount(k[ok], weights=trace[ok], minlength=len(edges) - 1)

@@ -111,8 +111,23 @@ def interior_density(rc, prof, radius: float, dr: float = 0.1) -> float:
     return float((prof[m] * vol).sum() / vol.sum())
 
 
-def analyse(dump: Path, radius: float) -> dict:
-    from pfsph.analysis import drop as dropmod
+def analyze(dump: Path, radius: float) -> tuple[dict, np.ndarray, np.ndarray]:
+    """Sigma of eq. 24 inside r_v = R - h and R - 1.5 h, drop integrity and n(r) over the second half of a run.
+
+    Parameters
+    ----------
+    dump : pathlib.Path
+        Dump of ``inputs/surface_tension.lmp`` with the stress columns.
+    radius : float
+        Drop radius set in the deck, h (range of the profile).
+
+    Returns
+    -------
+    tuple
+        The row (dict; radius in h, pressures in pressure units, sigma in force per length), the
+        profile's shell centres (h) and its number density n(r) (1/h^3).
+    """
+    from pfsph.analysis.drop import FLUID_SELECTION, main_drop, select_atoms
     from pfsph.analysis.surface_tension import SurfaceTension
     from pfsph.dumpio import STRESS_COLUMNS, open_dump
 
@@ -130,17 +145,12 @@ def analyse(dump: Path, radius: float) -> dict:
         out["sigma_std" + label] = float(np.std(r.sigma))
         out["p_eos" + label] = float(np.nanmean(r.eos_pressure))
     # drop integrity and radial profile over the last half
-    fluid = u.select_atoms("type 1")
+    fluid = select_atoms(u, FLUID_SELECTION, "fluid")
     profiles, largest = [], []
     for ts in u.trajectory[start:]:
-        lengths = ts.dimensions[:3].astype(float)
-        pos = fluid.positions.astype(float)
-        lab = dropmod.clusters(pos, lengths, 0.6)
-        largest.append(np.mean(lab == 0))
-        pts = pos[lab == 0]
-        c = dropmod.periodic_center(pts, lengths)
-        whole = dropmod.make_whole(pts, lengths, c)
-        rc, n = radial_profile(whole, whole.mean(axis=0), radius + 1.0)
+        drop = main_drop(fluid, ts.dimensions[:3])
+        largest.append(np.mean(drop.mask))
+        rc, n = radial_profile(drop.positions, drop.com, radius + 1.0)
         profiles.append(n)
     prof = np.mean(profiles, axis=0)
     shell = (rc > radius - 1.0) & (rc < radius + 0.5)
@@ -179,7 +189,7 @@ def run_case(name: str) -> None:
     row["wall_s"] = t.seconds
     if status == "ok":
         try:
-            res, rc, prof = analyse(work / "drop.dump", radius)
+            res, rc, prof = analyze(work / "drop.dump", radius)
             row.update(res)
             if res["largest_cluster_fraction"] < 0.95:
                 status = f"drop broke up (largest cluster {res['largest_cluster_fraction']:.2f} of the fluid)"

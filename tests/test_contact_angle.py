@@ -82,7 +82,7 @@ def test_analysis_over_dump(tmp_path):
     run = ca.ContactAngle(u).run()
     assert run.results.theta_cap.shape == (2,)
     np.testing.assert_allclose(run.results.theta_cap, 70, atol=3)
-    np.testing.assert_allclose(run.results.times, [0, 100])
+    np.testing.assert_allclose(run.times, [0, 100])
     assert run.results.summary["theta_mean"]["mean"] == pytest.approx(70, abs=4)
     assert len(run.table()) == 2
 
@@ -105,3 +105,38 @@ def test_truncated_and_malformed_dump(tmp_path):
         dumpio.open_dump(path, columns=dumpio.STRESS_COLUMNS)
     with pytest.raises(DumpError, match="does not exist"):
         dumpio.open_dump(tmp_path / "nope.dump")
+
+
+def test_inputs_as_atomgroups_or_selections(tmp_path):
+    s = synthetic.spherical_cap(90, 60.0, seed=5)
+    path = tmp_path / "cap.dump"
+    dumpio.write_dump(path, [(0, synthetic.dump_table(s["positions"], s["types"]))], s["box"])
+    u = dumpio.open_dump(path)
+    by_string = ca.ContactAngle(u, fluid="type 1", wall="type 2").run()
+    by_group = ca.ContactAngle(u.atoms, fluid=u.select_atoms("type 1"), wall=u.select_atoms("type 2")).run()
+    assert by_group.results.theta_cap[0] == by_string.results.theta_cap[0]
+    assert by_group.results.n_drop.dtype.kind == "i"
+    assert list(by_group.table()[0])[:3] == ["frame", "time", "theta_cap"]
+    with pytest.raises(ParameterError, match="AtomGroup or a selection string"):
+        ca.ContactAngle(u, fluid=1)
+    with pytest.raises(ParameterError, match="no wall atoms"):
+        ca.ContactAngle(u, wall="type 7")
+    with pytest.raises(ParameterError, match="needs wall particles"):
+        ca.ContactAngle(u, wall=None)
+    with pytest.raises(ParameterError, match="no frames"):
+        ca.ContactAngle(u).run(start=5)
+
+
+def test_main_drop_is_whole_across_the_boundary():
+    from pfsph.analysis.drop import main_drop
+
+    s = synthetic.spherical_cap(90, 150.0, seed=3)
+    fluid, wall, lengths = _split(s)
+    shifted = fluid.copy()
+    shifted[:, 0] = np.mod(shifted[:, 0] + lengths[0] / 2, lengths[0])
+    drop = main_drop(shifted, lengths, wall=wall)
+    assert drop.mask.all() and drop.n_particles == len(fluid)
+    assert np.ptp(drop.positions[:, 0]) == pytest.approx(np.ptp(fluid[:, 0]), abs=1e-9)
+    assert drop.wall_top == pytest.approx(wall[:, 2].max())
+    assert np.mod(drop.com[0] - lengths[0] / 2, lengths[0]) == pytest.approx(s["center"][0], abs=0.05)
+    assert drop.com[1] == pytest.approx(s["center"][1], abs=0.05)

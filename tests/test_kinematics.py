@@ -11,7 +11,7 @@ def _moving_drop_dump(path, speed, n_frames=12, dt_frame=50.0, with_film=False):
     wall = scene.flat_wall(12.0, 8.0)
     if with_film:
         wall = scene.prewet(wall, 0.4, seed=1)
-    drop = scene.droplet(radius=1.6, seed=2)
+    drop = scene.droplet(radius=1.6, seed=2, placement="random")
     s = scene.place_droplet(wall, drop, x=9.0, y=4.0)
     fluid_drop = np.zeros(len(s.types), bool)
     fluid_drop[-drop.n_fluid:] = True
@@ -40,12 +40,24 @@ def test_speed_across_periodic_boundary(tmp_path, film):
     assert np.nanmax(np.abs(k.results.velocity_com - speed)) < 0.1 * speed
     assert np.ptp(k.results.com[:, 0]) == pytest.approx(speed * 550, rel=0.02)
     assert np.all(k.results.front > k.results.rear)
-    n_true = scene.droplet(radius=1.6, seed=2).n_fluid
+    n_true = scene.droplet(radius=1.6, seed=2, placement="random").n_fluid
     if film:  # film in the cells under the drop (footprint radius R + 1 cell) counts to the drop
         assert np.all(k.results.n_drop >= n_true)
         assert np.all(k.results.n_drop <= n_true + 39.2 * 0.4 * np.pi * (1.6 + 1.0) ** 2)
     else:
         assert set(k.results.n_drop) == {n_true}
+
+
+def test_times_from_the_log_replace_frame_times(tmp_path):
+    _moving_drop_dump(tmp_path / "m.dump", 0.02, n_frames=6)
+    u = dumpio.open_dump(tmp_path / "m.dump")
+    times = np.array([0.0, 40.0, 100.0, 150.0, 190.0, 250.0])  # a varying dt, as with fix pfsph/dt
+    k = kinematics.DropKinematics(u, times=times[::2]).run(step=2)
+    np.testing.assert_array_equal(k.times, times[::2])
+    assert [row["time"] for row in k.table()] == times[::2].tolist()
+    assert k.results.com.shape == (3, 3) and "times" not in k.results
+    with pytest.raises(ValueError, match="6 times given for 3 analyzed frames"):
+        kinematics.DropKinematics(u, times=times).run(step=2)
 
 
 def test_time_of_maximum_velocity():

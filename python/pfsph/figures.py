@@ -7,9 +7,10 @@ campaign scripts can compose panels.  Lengths are in h.
 import numpy as np
 
 from .analysis.dimensionless import elsherbini_jacobi_ratio
+from .params import FLUID_TYPE, WALL_TYPE
 
-TYPE_COLORS = {1: "tab:blue", 2: "0.55"}
-TYPE_LABELS = {1: "fluid", 2: "wall"}
+TYPE_COLORS = {FLUID_TYPE: "tab:blue", WALL_TYPE: "0.55"}
+TYPE_LABELS = {FLUID_TYPE: "fluid", WALL_TYPE: "wall"}
 
 
 def _axes(ax, ncols=1, figsize=(6, 4)):
@@ -29,7 +30,7 @@ def plot_drop_views(positions, types, axes=None, size=2.0, max_wall=20000, seed=
     positions : numpy.ndarray, shape (N, 3)
         Positions, h.
     types : numpy.ndarray, shape (N,)
-        Atom types (1 fluid, 2 wall).
+        Atom types (:data:`pfsph.params.FLUID_TYPE`, :data:`~pfsph.params.WALL_TYPE`).
     axes : pair of matplotlib Axes, optional
     size : float, optional
         Marker size, points^2.
@@ -45,12 +46,12 @@ def plot_drop_views(positions, types, axes=None, size=2.0, max_wall=20000, seed=
     rng = np.random.default_rng(seed)
     for t in sorted(set(types.tolist())):
         idx = np.flatnonzero(types == t)
-        if t == 2 and idx.size > max_wall:
+        if t == WALL_TYPE and idx.size > max_wall:
             idx = rng.choice(idx, max_wall, replace=False)
         p = positions[idx]
         kw = dict(s=size, c=TYPE_COLORS.get(t, "k"), label=TYPE_LABELS.get(t, f"type {t}"), lw=0)
         side.scatter(p[:, 0], p[:, 2], **kw)
-        if t != 2:
+        if t != WALL_TYPE:
             top.scatter(p[:, 0], p[:, 1], **kw)
     for ax, ylab, title in ((side, "z (h)", "side view"), (top, "y (h)", "top view (fluid)")):
         ax.set_xlabel("x (h)")
@@ -81,7 +82,7 @@ def plot_contact_angle_fit(drop, base, result, ax=None):
     cap = result["cap"]
     cx, cy, cz = cap["center"]
     sel = np.abs(drop[:, 1] - cy) < 0.5
-    ax.scatter(drop[sel, 0], drop[sel, 2], s=3, c=TYPE_COLORS[1], lw=0, label="drop (|y - y_c| < 0.5 h)")
+    ax.scatter(drop[sel, 0], drop[sel, 2], s=3, c=TYPE_COLORS[FLUID_TYPE], lw=0, label="drop (|y - y_c| < 0.5 h)")
     phi = np.linspace(0, 2 * np.pi, 400)
     x = cx + cap["radius"] * np.cos(phi)
     z = cz + cap["radius"] * np.sin(phi)
@@ -117,41 +118,46 @@ def plot_series(x, ys, labels, xlabel, ylabel, ax=None):
     return fig
 
 
-def plot_podgorski(bo_sin_alpha, ca, fit=None, ax=None):
-    """Ca against Bo sin(alpha) with the eq. 31 fit line (Fig. 9 of the paper)."""
+def _points_and_curve(ax, x, y, curve, xlabel, ylabel, label="drops", yerr=None):
+    """Measured points (with optional error bars) and a model curve ``(xs, ys, label)`` or None."""
     fig, ax = _axes(ax)
-    ax.plot(bo_sin_alpha, ca, "o", label="drops")
-    if fit is not None:
-        xs = np.linspace(0, np.max(bo_sin_alpha) * 1.05, 50)
-        ax.plot(xs, fit["gamma"] * xs - fit["delta_theta"], "k-",
-                label=f"gamma = {fit['gamma']:.3g} +- {fit['gamma_err']:.2g}")
-    ax.set_xlabel("Bo sin(alpha)")
-    ax.set_ylabel("Ca")
+    ax.errorbar(x, y, yerr=yerr, fmt="o", label=label)
+    if curve is not None:
+        xs, ys, curve_label = curve
+        ax.plot(xs, ys, "k-", label=curve_label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
     ax.legend()
     return fig
+
+
+def plot_podgorski(bo_sin_alpha, ca, fit=None, ax=None):
+    """Ca against Bo sin(alpha) with the eq. 31 fit line (Fig. 9 of the paper).
+
+    ``fit`` is the result of :func:`pfsph.analysis.dimensionless.fit_podgorski`.
+    """
+    curve = None
+    if fit is not None:
+        xs = np.linspace(0, np.max(bo_sin_alpha) * 1.05, 50)
+        curve = (xs, fit["gamma"] * xs - fit["delta_theta"], f"gamma = {fit['gamma']:.3g} +- {fit['gamma_err']:.2g}")
+    return _points_and_curve(ax, bo_sin_alpha, ca, curve, "Bo sin(alpha)", "Ca")
 
 
 def plot_elsherbini(bo_prime, ratio, ratio_err=None, ax=None):
     """theta_min/theta_max against Bo' with the ElSherbini-Jacobi curve, eq. 28 (Fig. 7)."""
-    fig, ax = _axes(ax)
-    ax.errorbar(bo_prime, ratio, yerr=ratio_err, fmt="o", label="simulation")
     xs = np.linspace(0, 3, 100)
-    ax.plot(xs, elsherbini_jacobi_ratio(xs), "k-", label="eq. 28")
-    ax.set_xlabel("Bo'")
-    ax.set_ylabel("theta_min / theta_max")
-    ax.legend()
-    return fig
+    return _points_and_curve(ax, bo_prime, ratio, (xs, elsherbini_jacobi_ratio(xs), "eq. 28"), "Bo'",
+                             "theta_min / theta_max", label="simulation", yerr=ratio_err)
 
 
 def plot_surface_tension(radii, pressures, fit=None, ax=None):
-    """Delta P against 1/R with the Young-Laplace slope (Fig. 2)."""
-    fig, ax = _axes(ax)
+    """Delta P against 1/R with the Young-Laplace slope (Fig. 2); R in h, Delta P in pressure units.
+
+    ``fit`` is the result of :func:`pfsph.analysis.surface_tension.sigma_from_drops`.
+    """
     inv = 1.0 / np.asarray(radii, dtype=float)
-    ax.plot(inv, pressures, "o", label="drops")
+    curve = None
     if fit is not None:
         xs = np.linspace(0, inv.max() * 1.05, 50)
-        ax.plot(xs, 2 * fit["sigma"] * xs + fit["intercept"], "k-", label=f"sigma = {fit['sigma']:.3g}")
-    ax.set_xlabel("1/R (1/h)")
-    ax.set_ylabel("Delta P")
-    ax.legend()
-    return fig
+        curve = (xs, 2 * fit["sigma"] * xs + fit["intercept"], f"sigma = {fit['sigma']:.3g}")
+    return _points_and_curve(ax, inv, pressures, curve, "1/R (1/h)", "Delta P")

@@ -1,5 +1,10 @@
 """Measurements on pfsph dump trajectories (MDAnalysis ``AnalysisBase`` subclasses).
 
+Every analysis has one shape (:mod:`~pfsph.analysis.base`): it takes a Universe or AtomGroup and
+the fluid (and wall) as AtomGroups or selection strings, keeps per-frame results as numpy arrays
+in ``results`` (1-D per scalar, 2-D per vector), frame times in ``self.times``, and gives one CSV
+row per frame with ``table()``.  All find the drop with :func:`pfsph.analysis.drop.main_drop`.
+
 Modules, one per measurement:
 
 * :mod:`~pfsph.analysis.contact_angle` -- spherical-cap fit and the paper's cross-section method
@@ -8,12 +13,17 @@ Modules, one per measurement:
 * :mod:`~pfsph.analysis.surface_tension` -- virial pressure (eq. 25) and Young-Laplace sigma
 * :mod:`~pfsph.analysis.dimensionless` -- Bo, Bo', Ca, Re, capillary length, scaling fits
 
+and beneath them :mod:`~pfsph.analysis.drop` (main drop, clusters, periodic images, wall level),
+:mod:`~pfsph.analysis.base` (the shared ``DropAnalysis``) and :mod:`~pfsph.analysis.synthetic`
+(caps of known angle for tests).
+
 Submodules are imported on first use so that ``import pfsph.analysis`` is cheap.
 """
 
 import importlib
 
-_SUBMODULES = ("contact_angle", "kinematics", "film", "surface_tension", "dimensionless", "drop")
+_SUBMODULES = ("contact_angle", "kinematics", "film", "surface_tension", "dimensionless", "drop", "base",
+               "synthetic")
 
 
 def __getattr__(name):

@@ -22,14 +22,14 @@ receding rear.  Angles are in degrees.
 """
 
 import numpy as np
-from MDAnalysis.analysis.base import AnalysisBase
 from numpy.polynomial import Polynomial
 from scipy.optimize import least_squares
 from scipy.spatial import ConvexHull
 
 from ..errors import DropNotOnWallError, FitError, ParameterError
-from ..scene import FLUID, PAPER_DENSITY, WALL, spacing
+from ..params import FLUID_TYPE, NUMBER_DENSITY, spacing
 from . import drop as dropmod
+from .base import DropAnalysis, PerFrame
 
 
 #: Aspect ratio height / contact radius above which profiles are fitted as radius(height):
@@ -276,15 +276,16 @@ def section_angles(drop, base, directions_deg=(0.0, 90.0), half_width_deg=45.0, 
     }
 
 
-def measure_contact_angle(fluid, wall, lengths, density=PAPER_DENSITY, base_offset=None, cluster_cutoff=0.6,
+def measure_contact_angle(fluid, wall, lengths, density=NUMBER_DENSITY, base_offset=None, cluster_cutoff=0.6,
                           film_height=None, contact_tolerance=1.0, perimeter_sections=4, downhill_deg=0.0,
                           cap_options=None, section_options=None):
     """Both contact-angle methods on one configuration.
 
     Parameters
     ----------
-    fluid, wall : numpy.ndarray, shape (N, 3)
-        Fluid and wall particle positions (box from the origin), h.
+    fluid, wall : numpy.ndarray, shape (N, 3), or MDAnalysis.AtomGroup
+        Fluid and wall particle positions (box from the origin; an AtomGroup gives
+        those of the current frame), h.
     lengths : array_like
         Box lengths, h (x, y periodic).
     density : float, optional
@@ -294,7 +295,7 @@ def measure_contact_angle(fluid, wall, lengths, density=PAPER_DENSITY, base_offs
     cluster_cutoff : float, optional
         Linking distance of the main-drop cluster, h.
     film_height : float, optional
-        Remove film joined to the drop (see :func:`pfsph.analysis.drop.select_drop`).
+        Remove film joined to the drop, h (see :func:`pfsph.analysis.drop.select_drop`).
     contact_tolerance : float, optional
         Largest gap between drop and surface before :class:`DropNotOnWallError`, h.
     perimeter_sections : int, optional
@@ -314,16 +315,12 @@ def measure_contact_angle(fluid, wall, lengths, density=PAPER_DENSITY, base_offs
         (uphill side), ``theta_max``, ``theta_min`` (over the perimeter),
         ``base``, ``n_drop``, plus the raw ``cap`` and ``sections`` results.
     """
-    lengths = np.asarray(lengths, dtype=float)
     if len(fluid) == 0:
-        raise ParameterError("the frame has no fluid particles (type 1)")
-    top = dropmod.wall_top(wall)
+        raise ParameterError(f"the frame has no fluid particles (type {FLUID_TYPE})")
+    drop = dropmod.main_drop(fluid, lengths, wall=wall, cutoff=cluster_cutoff, film_height=film_height)
     offset = 0.5 * spacing(density) if base_offset is None else float(base_offset)
-    base = top + offset
-    mask = dropmod.select_drop(fluid, lengths, top, cluster_cutoff, film_height)
-    pts = fluid[mask]
-    center = dropmod.periodic_center(pts, lengths)
-    pts = dropmod.make_whole(pts, lengths, center)
+    base = drop.wall_top + offset
+    pts = drop.positions
     dropmod.check_on_wall(pts, base, contact_tolerance)
     cap = cap_fit(pts, base, **(cap_options or {}))
     sec = section_angles(pts, base, (downhill_deg, downhill_deg + 90.0), **(section_options or {}))
@@ -350,72 +347,57 @@ def measure_contact_angle(fluid, wall, lengths, density=PAPER_DENSITY, base_offs
     }
 
 
-class ContactAngle(AnalysisBase):
+#: the per-frame angles (degrees) that :class:`ContactAngle` sums up over frames (mean, std)
+SUMMARY_ANGLES = ("theta_cap", "theta_mean", "theta_advancing", "theta_receding", "theta_max", "theta_min")
+
+
+class ContactAngle(DropAnalysis):
     """Contact angles of the main drop in every frame of a dump trajectory.
 
     Parameters
     ----------
-    universe : MDAnalysis.Universe
-        From :func:`pfsph.dumpio.open_dump`.
-    fluid_type, wall_type : int, optional
-        LAMMPS atom types of fluid and wall.
+    atoms, fluid, wall, verbose
+        The trajectory (Universe or AtomGroup), fluid and wall (AtomGroups or selection
+        strings, default ``"type 1"``, ``"type 2"``) and the progress bar, as for
+        :class:`~pfsph.analysis.base.DropAnalysis`.
     **options
-        Keyword arguments of :func:`measure_contact_angle`; ``verbose`` goes to
-        :class:`~MDAnalysis.analysis.base.AnalysisBase` (progress bar).
+        Keyword arguments of :func:`measure_contact_angle` (``density`` in 1/h^3,
+        ``base_offset``, ``cluster_cutoff``, ``film_height`` in h, ``downhill_deg``, ...).
 
     Attributes
     ----------
-    results.frames, results.times : numpy.ndarray
-        Frame index and time (``ts.time``, model units).
-    results.theta_cap, results.theta_mean, results.theta_advancing, ... : numpy.ndarray
-        Per-frame values of :func:`measure_contact_angle`, degrees.
+    results.theta_cap, results.theta_cap_err, results.theta_mean, results.theta_std : numpy.ndarray, shape (n_frames,)
+        Cap-fit angle and its fit error, mean and standard deviation of the four
+        section angles, degrees.
+    results.theta_advancing, results.theta_receding, results.theta_max, results.theta_min : numpy.ndarray
+        Downhill and uphill section angles, largest and smallest over the perimeter, degrees.
+    results.base : numpy.ndarray
+        Height of the surface plane, h.
+    results.n_drop : numpy.ndarray of int
+        Particles in the main drop.
     results.theta_sections : numpy.ndarray, shape (n_frames, 4)
+        The four section angles, order +x, -x, +y, -y about ``downhill_deg``, degrees.
     results.summary : dict
-        Mean and standard deviation over frames of each angle.
-    results.per_frame : list of dict
-        Full results per frame.
+        ``{name: {"mean": ..., "std": ...}}`` over frames of each angle of :data:`SUMMARY_ANGLES`, degrees.
+
+    Frame indices and times are ``self.frames`` and ``self.times``.
     """
 
-    _SCALARS = ("theta_cap", "theta_cap_err", "theta_mean", "theta_std", "theta_advancing", "theta_receding",
-                "theta_max", "theta_min", "base", "n_drop")
+    PER_FRAME = tuple(PerFrame(name) for name in (
+        "theta_cap", "theta_cap_err", "theta_mean", "theta_std", "theta_advancing", "theta_receding",
+        "theta_max", "theta_min", "base")) + (
+        PerFrame("n_drop", int), PerFrame("theta_sections", float, tuple(f"theta_section_{j}" for j in range(4))))
 
-    def __init__(self, universe, fluid_type=FLUID, wall_type=WALL, verbose=False, **options):
-        super().__init__(universe.trajectory, verbose=verbose)
-        self._fluid = dropmod.select_type(universe, fluid_type, "fluid")
-        self._wall = dropmod.select_type(universe, wall_type, "wall")
+    def __init__(self, atoms, fluid=dropmod.FLUID_SELECTION, wall=dropmod.WALL_SELECTION, *, verbose=False,
+                 **options):
+        super().__init__(atoms, fluid, wall, wall_required=True, verbose=verbose)
         self._options = options
 
-    def _prepare(self):
-        self.results.per_frame = []
-        self.results.frames = []
-        self.results.times = []
-
     def _single_frame(self):
-        lengths = self._ts.dimensions[:3]
-        out = measure_contact_angle(self._fluid.positions.astype(float), self._wall.positions.astype(float),
-                                    lengths, **self._options)
-        self.results.per_frame.append(out)
-        self.results.frames.append(self._ts.frame)
-        self.results.times.append(self._ts.time)
+        self._store(measure_contact_angle(self.fluid, self.wall, self._ts.dimensions[:3], **self._options))
 
     def _conclude(self):
-        pf = self.results.per_frame
-        self.results.frames = np.asarray(self.results.frames)
-        self.results.times = np.asarray(self.results.times, dtype=float)
-        for key in self._SCALARS:
-            self.results[key] = np.array([f[key] for f in pf], dtype=float)
-        self.results.theta_sections = np.array([f["theta_sections"] for f in pf], dtype=float)
         self.results.summary = {
             key: {"mean": float(np.mean(self.results[key])), "std": float(np.std(self.results[key]))}
-            for key in ("theta_cap", "theta_mean", "theta_advancing", "theta_receding", "theta_max", "theta_min")
+            for key in SUMMARY_ANGLES
         }
-
-    def table(self):
-        """Per-frame rows (list of dict) for CSV output."""
-        rows = []
-        for i, f in enumerate(self.results.per_frame):
-            row = {"frame": int(self.results.frames[i]), "time": float(self.results.times[i])}
-            row.update({k: f[k] for k in self._SCALARS})
-            row.update({f"theta_section_{j}": v for j, v in enumerate(f["theta_sections"])})
-            rows.append(row)
-        return rows

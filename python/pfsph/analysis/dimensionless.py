@@ -10,6 +10,7 @@ All inputs are in consistent units (model units or SI); nothing here converts.
 * :func:`elsherbini_jacobi_ratio` -- eq. 28, ``theta_min/theta_max(Bo')``
 * :func:`compare_elsherbini_jacobi` -- simulated ratios against eq. 28
 * :func:`fit_podgorski` -- eq. 31, ``Ca = gamma Bo sin(alpha) - Delta_theta``
+* :func:`linear_fit` -- the straight-line fit over drops that eq. 31 and Young-Laplace (eq. 24) use
 """
 
 import numpy as np
@@ -23,6 +24,43 @@ def _positive(name, value):
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise ParameterError(f"{name} must be positive and finite, got {value!r}")
     return arr
+
+
+def linear_fit(x, y, what, x_name, y_name):
+    """Least-squares line ``y = slope x + intercept`` through one value per drop, with the checks it needs.
+
+    Parameters
+    ----------
+    x, y : array_like
+        One value per drop, any consistent units.
+    what : str
+        Name of the fit in error messages (e.g. ``"Podgorski"``).
+    x_name, y_name : str
+        Names of ``x`` and ``y`` in error messages.
+
+    Returns
+    -------
+    scipy.stats._stats_py.LinregressResult
+        ``slope``, ``intercept``, ``rvalue``, ``stderr``, ``intercept_stderr``.
+
+    Raises
+    ------
+    ParameterError
+        Unequal lengths or values that are not finite.
+    FitError
+        Fewer than 3 drops, or all ``x`` equal (slope undefined).
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    y = np.asarray(y, dtype=float).ravel()
+    if x.shape != y.shape:
+        raise ParameterError(f"{y_name} and {x_name} need equal lengths, got {y.size} and {x.size}")
+    if x.size < 3:
+        raise FitError(f"the {what} fit needs at least 3 drops, got {x.size}")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise ParameterError(f"{y_name} and {x_name} must be finite")
+    if np.ptp(x) == 0:
+        raise FitError(f"all {x_name} values are equal ({x[0]:g}); the slope of the {what} fit is undefined")
+    return stats.linregress(x, y)
 
 
 def _out(x):
@@ -228,23 +266,13 @@ def fit_podgorski(ca, bo_sin_alpha):
         ``delta_theta_err``, ``r_squared``, ``n``, and ``bo_sin_alpha_onset``
         (``Delta_theta / gamma``, where Ca reaches zero).
     """
-    y = np.asarray(ca, dtype=float).ravel()
-    x = np.asarray(bo_sin_alpha, dtype=float).ravel()
-    if x.shape != y.shape:
-        raise ParameterError(f"ca and bo_sin_alpha need equal lengths, got {y.size} and {x.size}")
-    if x.size < 3:
-        raise FitError(f"the Podgorski fit needs at least 3 drops, got {x.size}")
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
-        raise ParameterError("ca and bo_sin_alpha must be finite")
-    if np.ptp(x) == 0:
-        raise FitError(f"all Bo sin(alpha) values are equal ({x[0]}); the slope is undefined")
-    fit = stats.linregress(x, y)
+    fit = linear_fit(bo_sin_alpha, ca, "Podgorski", "bo_sin_alpha", "ca")
     return {
         "gamma": float(fit.slope),
         "gamma_err": float(fit.stderr),
         "delta_theta": float(-fit.intercept),
         "delta_theta_err": float(fit.intercept_stderr),
         "r_squared": float(fit.rvalue**2),
-        "n": int(x.size),
+        "n": int(np.size(ca)),
         "bo_sin_alpha_onset": float(-fit.intercept / fit.slope) if fit.slope != 0 else float("nan"),
     }

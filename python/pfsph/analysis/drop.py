@@ -1,22 +1,63 @@
-"""Finding the drop among fluid particles: clusters, films, periodic images, wall level.
+"""Finding the drop among fluid particles: selections, clusters, films, periodic images, wall level.
 
-Shared by the contact-angle, kinematics, film and surface-tension analyses.
-Boxes are MDAnalysis-style, starting at the origin; x and y are periodic, z is not.
+Shared by the contact-angle, kinematics, film and surface-tension analyses: :func:`main_drop`
+does the sequence every one of them needs (main drop = largest cluster, film cut, made whole
+across the periodic x-y boundary, centred).  Boxes are MDAnalysis-style, starting at the
+origin; x and y are periodic, z is not.  Lengths are in h.
 """
 
+from __future__ import annotations
+
+from dataclasses import dataclass
+
 import numpy as np
+from MDAnalysis.core.groups import AtomGroup
+from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from ..errors import DropNotOnWallError, EmptyClusterError, ParameterError
+from ..params import FLUID_TYPE, WALL_TYPE
+
+#: Default selections of fluid and wall (the atom types of every pfsph scene and deck).
+FLUID_SELECTION = f"type {FLUID_TYPE}"
+WALL_SELECTION = f"type {WALL_TYPE}"
 
 
-def select_type(universe, atom_type, role):
-    """Atoms of one type, or ParameterError naming the role ("fluid", "wall") if there are none."""
-    atoms = universe.select_atoms(f"type {atom_type}")
-    if atoms.n_atoms == 0:
-        raise ParameterError(f"no atoms of {role} type {atom_type} in the trajectory")
-    return atoms
+def select_atoms(atoms, selection, role, required=True):
+    """The atoms of one role ("fluid", "wall"), from an AtomGroup or a selection string.
+
+    Parameters
+    ----------
+    atoms : MDAnalysis.Universe or MDAnalysis.AtomGroup
+        Where a selection string selects from.
+    selection : str or MDAnalysis.AtomGroup
+        A selection string (e.g. ``"type 1"``), or the AtomGroup itself.
+    role : str
+        Name used in error messages.
+    required : bool, optional
+        Raise :class:`~pfsph.errors.ParameterError` when no atom is selected.
+
+    Returns
+    -------
+    MDAnalysis.AtomGroup
+    """
+    if isinstance(selection, AtomGroup):
+        group = selection
+    elif isinstance(selection, str):
+        group = atoms.select_atoms(selection)
+    else:
+        raise ParameterError(f"{role} must be an AtomGroup or a selection string such as "
+                             f"'type {FLUID_TYPE}', got {selection!r}")
+    if required and group.n_atoms == 0:
+        what = f"selected by {selection!r}" if isinstance(selection, str) else "in the given AtomGroup"
+        raise ParameterError(f"no {role} atoms {what} in the trajectory")
+    return group
+
+
+def _positions(points):
+    """Positions of an AtomGroup (current frame) or an array, as float64 of shape (N, 3)."""
+    return np.asarray(points.positions if isinstance(points, AtomGroup) else points, dtype=float)
 
 
 def _tree(points, lengths):
@@ -51,8 +92,6 @@ def clusters(points, lengths, cutoff):
         raise EmptyClusterError("no fluid particles to cluster")
     tree, _ = _tree(points, lengths)
     pairs = tree.query_pairs(cutoff, output_type="ndarray")
-    from scipy.sparse import coo_matrix
-
     n = len(points)
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
     _, labels = connected_components(graph, directed=False)
@@ -68,6 +107,7 @@ def periodic_center(points, lengths):
     Parameters
     ----------
     points : numpy.ndarray, shape (N, 3)
+        Positions of one cluster, h.
     lengths : array_like
         Box lengths, h.
 
@@ -96,9 +136,11 @@ def make_whole(points, lengths, center):
     Parameters
     ----------
     points : numpy.ndarray, shape (N, 3)
+        Positions, possibly split by the periodic boundaries, h.
     lengths : array_like
         Box lengths, h.
     center : array_like, shape (3,)
+        The point the pieces gather around, h.
 
     Returns
     -------
@@ -114,7 +156,8 @@ def make_whole(points, lengths, center):
 def wall_top(wall_points):
     """Height of the top layer of a flat wall, h (highest wall particle)."""
     if len(wall_points) == 0:
-        raise EmptyClusterError("the frame has no wall particles (type 2); is the wall type right?")
+        raise EmptyClusterError(f"the frame has no wall particles; is the wall selection right "
+                                f"(default {WALL_SELECTION!r})?")
     return float(np.max(wall_points[:, 2]))
 
 
@@ -176,7 +219,7 @@ def select_drop(fluid, lengths, wall_level=None, cutoff=0.6, film_height=None, c
     mask = labels == 0
     if film_height is not None:
         if wall_level is None:
-            raise ValueError("select_drop needs wall_level when film_height is given")
+            raise ParameterError("select_drop needs wall_level when film_height is given")
         heights, (i, j), _ = column_heights(fluid[mask], wall_level, lengths, cell)
         tall = np.nan_to_num(heights, nan=-np.inf) >= film_height
         keep = tall[i, j]
@@ -198,6 +241,7 @@ def check_on_wall(drop, base, tolerance):
     Parameters
     ----------
     drop : numpy.ndarray, shape (N, 3)
+        Whole drop positions, h.
     base : float
         Height of the solid surface, h.
     tolerance : float
@@ -210,3 +254,78 @@ def check_on_wall(drop, base, tolerance):
             f"surface (tolerance {tolerance} h)"
         )
     return gap
+
+
+@dataclass(frozen=True)
+class MainDrop:
+    """The main drop of one frame, made whole across the periodic x-y boundary.
+
+    Attributes
+    ----------
+    positions : numpy.ndarray, shape (n, 3)
+        Drop particle positions, whole (one piece about ``center``), h.
+    mask : numpy.ndarray of bool, shape (N,)
+        Which of the ``N`` fluid particles given to :func:`main_drop` belong to the drop.
+    center : numpy.ndarray, shape (3,)
+        Periodic centre (:func:`periodic_center`): x, y in ``[0, L)``, z the mean, h.
+    wall_top : float or None
+        Height of the wall's top layer (:func:`wall_top`), h; None without a wall.
+    """
+
+    positions: np.ndarray
+    mask: np.ndarray
+    center: np.ndarray
+    wall_top: float | None = None
+
+    @property
+    def indices(self):
+        """Indices of the drop particles among the fluid particles given, shape (n,)."""
+        return np.flatnonzero(self.mask)
+
+    @property
+    def n_particles(self):
+        """Number of drop particles."""
+        return int(len(self.positions))
+
+    @property
+    def com(self):
+        """Centre of mass of the whole drop (equal masses), h; x, y may lie outside ``[0, L)``."""
+        return self.positions.mean(axis=0)
+
+
+def main_drop(fluid, lengths, wall=None, cutoff=0.6, film_height=None, cell=1.0):
+    """The main drop of one frame: largest cluster, film cut, made whole, centred.
+
+    Parameters
+    ----------
+    fluid : numpy.ndarray, shape (N, 3), or MDAnalysis.AtomGroup
+        Fluid particle positions (an AtomGroup gives those of the current frame), h.
+    lengths : array_like
+        Box lengths (x, y periodic; the first three entries of ``ts.dimensions``), h.
+    wall : numpy.ndarray, shape (M, 3), or MDAnalysis.AtomGroup, optional
+        Wall particle positions; the top layer becomes :attr:`MainDrop.wall_top`.
+        Needed with ``film_height``.
+    cutoff : float, optional
+        Cluster linking distance, h.
+    film_height : float, optional
+        Fluid columns lower than this above the wall are film, not drop, h
+        (see :func:`select_drop`).
+    cell : float, optional
+        Cell size of the column-height map of the film cut, h.
+
+    Returns
+    -------
+    MainDrop
+
+    Raises
+    ------
+    EmptyClusterError
+        No fluid particles, an empty wall, or only film left.
+    """
+    fluid = _positions(fluid)
+    lengths = np.asarray(lengths, dtype=float)[:3]
+    top = None if wall is None else wall_top(_positions(wall))
+    mask = select_drop(fluid, lengths, top, cutoff, film_height, cell)
+    pts = fluid[mask]
+    center = periodic_center(pts, lengths)
+    return MainDrop(make_whole(pts, lengths, center), mask, center, top)

@@ -16,13 +16,19 @@ sigma is half the slope of Delta P against 1/R.
 """
 
 import numpy as np
-from MDAnalysis.analysis.base import AnalysisBase
-from scipy import stats
 
 from ..dumpio import DENSITY_COLUMNS, STRESS_COLUMNS
-from ..errors import DumpError, EmptyClusterError, FitError, ParameterError
-from ..scene import FLUID, PAPER_DENSITY
+from ..errors import DumpError, EmptyClusterError, ParameterError
+from ..params import H, NUMBER_DENSITY
 from . import drop as dropmod
+from .base import DropAnalysis, PerFrame
+from .dimensionless import linear_fit
+
+
+def inside_sphere(positions, center, r_v):
+    """Which particles lie within ``r_v`` (h) of ``center`` (h): boolean mask, shape (N,)."""
+    d = positions - np.asarray(center, dtype=float)
+    return np.einsum("ij,ij->i", d, d) <= r_v * r_v
 
 
 def virial_pressure(positions, stress, center, r_v):
@@ -46,8 +52,7 @@ def virial_pressure(positions, stress, center, r_v):
     """
     if r_v <= 0:
         raise ParameterError(f"virial sphere radius r_v = R - h must be positive, got {r_v:.3f} h (drop too small)")
-    d = positions - np.asarray(center, dtype=float)
-    inside = np.einsum("ij,ij->i", d, d) <= r_v * r_v
+    inside = inside_sphere(positions, center, r_v)
     n = int(inside.sum())
     if n == 0:
         raise EmptyClusterError(f"no particle within r_v = {r_v:.3f} h of the drop centre")
@@ -72,34 +77,28 @@ def sigma_from_drops(radii, pressures):
         ``intercept_err``, ``r_squared``, ``n``.
     """
     r = np.asarray(radii, dtype=float).ravel()
-    p = np.asarray(pressures, dtype=float).ravel()
-    if r.size != p.size:
-        raise ParameterError(f"radii and pressures need equal lengths, got {r.size} and {p.size}")
-    if r.size < 3:
-        raise FitError(f"the Delta P vs 1/R fit needs at least 3 drops, got {r.size}")
     if np.any(r <= 0):
         raise ParameterError(f"radii must be positive, got {r.tolist()}")
-    if np.ptp(r) == 0:
-        raise FitError("all drop radii are equal; the slope of Delta P vs 1/R is undefined")
-    fit = stats.linregress(1.0 / r, p)
+    fit = linear_fit(1.0 / r, pressures, "Delta P vs 1/R", "1/R", "pressures")
     return {"sigma": float(fit.slope / 2), "sigma_err": float(fit.stderr / 2), "intercept": float(fit.intercept),
             "intercept_err": float(fit.intercept_stderr), "r_squared": float(fit.rvalue**2), "n": int(r.size)}
 
 
-class SurfaceTension(AnalysisBase):
+class SurfaceTension(DropAnalysis):
     """Virial pressure and Young-Laplace surface tension of a free drop, per frame.
 
     Parameters
     ----------
-    universe : MDAnalysis.Universe
-        From :func:`pfsph.dumpio.open_dump` with ``columns=STRESS_COLUMNS``.
+    atoms, fluid, verbose
+        Trajectory (opened with ``columns=STRESS_COLUMNS``), fluid and progress bar, as for
+        :class:`~pfsph.analysis.base.DropAnalysis`.
     radius : float, optional
         Drop radius R, h.  Default: from the drop's volume, ``sum(m / rho)``
         with the dumped density ``f_dens[1]`` if present, else ``N / density``.
     density : float, optional
         Number density used when no density column is dumped, 1/h^3.
     h : float, optional
-        Kernel support; ``r_v = R - h``.
+        Kernel support, h; ``r_v = R - h``.
     mass : float, optional
         Particle mass, m.
     cluster_cutoff : float, optional
@@ -107,18 +106,27 @@ class SurfaceTension(AnalysisBase):
 
     Attributes
     ----------
-    results.pressure, results.radius, results.r_v, results.sigma, results.n_inside : numpy.ndarray
-        Per frame; pressure in pressure units, sigma in force/length.
+    results.pressure : numpy.ndarray, shape (n_frames,)
+        Virial pressure inside r_v (eq. 25), pressure units.
+    results.radius, results.r_v : numpy.ndarray
+        Drop radius R and virial sphere radius r_v = R - h, h.
+    results.n_inside : numpy.ndarray of int
+        Particles inside r_v.
+    results.sigma : numpy.ndarray
+        ``R P / 2``, force per length.
     results.eos_pressure : numpy.ndarray
-        Mean ``f_dens[2]`` inside r_v (NaN without that column), a cross-check.
+        Mean ``f_dens[2]`` inside r_v (NaN without that column), a cross-check, pressure units.
     results.sigma_mean, results.sigma_std, results.pressure_mean : float
+        Mean and standard deviation of sigma over frames, mean pressure.
     """
 
-    def __init__(self, universe, radius=None, density=PAPER_DENSITY, h=1.0, mass=1.0, cluster_cutoff=0.6,
-                 fluid_type=FLUID, verbose=False):
-        super().__init__(universe.trajectory, verbose=verbose)
-        self._fluid = dropmod.select_type(universe, fluid_type, "fluid")
-        missing = [c for c in STRESS_COLUMNS if c not in universe.trajectory.ts.data]
+    PER_FRAME = (PerFrame("pressure"), PerFrame("radius"), PerFrame("r_v"), PerFrame("n_inside", int),
+                 PerFrame("sigma"), PerFrame("eos_pressure"))
+
+    def __init__(self, atoms, fluid=dropmod.FLUID_SELECTION, *, radius=None, density=NUMBER_DENSITY, h=H,
+                 mass=1.0, cluster_cutoff=0.6, verbose=False):
+        super().__init__(atoms, fluid, verbose=verbose)
+        missing = [c for c in STRESS_COLUMNS if c not in self._trajectory.ts.data]
         if missing:
             raise DumpError(
                 f"surface tension needs the dump columns {', '.join(STRESS_COLUMNS)} "
@@ -126,54 +134,33 @@ class SurfaceTension(AnalysisBase):
             )
         self._radius, self._density, self._h, self._mass, self._cutoff = radius, density, h, mass, cluster_cutoff
 
-    def _prepare(self):
-        self._rows = []
+    def _column(self, name, drop):
+        """A dumped per-atom column over the drop particles."""
+        return np.asarray(self._ts.data[name])[self.fluid.indices][drop.mask]
 
     def _single_frame(self):
-        lengths = self._ts.dimensions[:3].astype(float)
-        idx = self._fluid.indices
-        pos = self._fluid.positions.astype(float)
-        stress = np.column_stack([self._ts.data[c][idx] for c in STRESS_COLUMNS])
-        mask = dropmod.clusters(pos, lengths, self._cutoff) == 0
-        pts = pos[mask]
-        c = dropmod.periodic_center(pts, lengths)
-        whole = dropmod.make_whole(pts, lengths, c)
-        center = whole.mean(axis=0)
+        drop = dropmod.main_drop(self.fluid, self._ts.dimensions[:3], cutoff=self._cutoff)
+        center = drop.com
         dens_col = DENSITY_COLUMNS[0]
         if self._radius is not None:
             radius = float(self._radius)
         elif dens_col in self._ts.data:
-            rho = self._ts.data[dens_col][idx][mask]
+            rho = self._column(dens_col, drop)
             if np.any(rho <= 0):
                 raise DumpError(f"non-positive density in column {dens_col}")
             radius = (3.0 * np.sum(self._mass / rho) / (4 * np.pi)) ** (1 / 3)
         else:
-            radius = (3.0 * len(pts) / (4 * np.pi * self._density)) ** (1 / 3)
+            radius = (3.0 * drop.n_particles / (4 * np.pi * self._density)) ** (1 / 3)
         r_v = radius - self._h
-        p, n_in = virial_pressure(whole, stress[mask], center, r_v)
+        stress = np.column_stack([self._column(c, drop) for c in STRESS_COLUMNS])
+        p, n_in = virial_pressure(drop.positions, stress, center, r_v)
         eos = np.nan
         if DENSITY_COLUMNS[1] in self._ts.data:
-            d = whole - center
-            inside = np.einsum("ij,ij->i", d, d) <= r_v * r_v
-            eos = float(np.mean(self._ts.data[DENSITY_COLUMNS[1]][idx][mask][inside]))
-        self._rows.append((self._ts.time, p, radius, r_v, n_in, eos))
+            eos = np.mean(self._column(DENSITY_COLUMNS[1], drop)[inside_sphere(drop.positions, center, r_v)])
+        self._store({"pressure": p, "radius": radius, "r_v": r_v, "n_inside": n_in, "sigma": radius * p / 2.0,
+                     "eos_pressure": eos})
 
     def _conclude(self):
-        rows = np.array(self._rows, dtype=float)
-        self.results.times = rows[:, 0]
-        self.results.pressure = rows[:, 1]
-        self.results.radius = rows[:, 2]
-        self.results.r_v = rows[:, 3]
-        self.results.n_inside = rows[:, 4].astype(int)
-        self.results.eos_pressure = rows[:, 5]
-        self.results.sigma = self.results.radius * self.results.pressure / 2.0
         self.results.sigma_mean = float(np.mean(self.results.sigma))
         self.results.sigma_std = float(np.std(self.results.sigma))
         self.results.pressure_mean = float(np.mean(self.results.pressure))
-
-    def table(self):
-        """Per-frame rows (list of dict) for CSV output."""
-        r = self.results
-        return [{"time": float(r.times[i]), "pressure": float(r.pressure[i]), "radius": float(r.radius[i]),
-                 "r_v": float(r.r_v[i]), "n_inside": int(r.n_inside[i]), "sigma": float(r.sigma[i]),
-                 "eos_pressure": float(r.eos_pressure[i])} for i in range(len(r.times))]

@@ -13,7 +13,8 @@ base plane -- the convention of :mod:`pfsph.analysis.contact_angle`.  A shear
 import numpy as np
 
 from ..errors import ParameterError
-from ..scene import FLUID, PAPER_DENSITY, WALL, _fcc_ball, flat_wall, spacing
+from ..params import FLUID_TYPE, NUMBER_DENSITY, WALL_TYPE, spacing
+from ..scene import fcc_ball, flat_wall
 
 
 def cap_geometry(theta_deg, volume):
@@ -39,7 +40,7 @@ def cap_geometry(theta_deg, volume):
     return float(r), float(r * np.sin(th)), float(r * (1 - np.cos(th)))
 
 
-def spherical_cap(theta_deg, volume, density=PAPER_DENSITY, seed=0, shear=0.0, z_base=None, box_xy=None,
+def spherical_cap(theta_deg, volume, density=NUMBER_DENSITY, seed=0, shear=0.0, z_base=None, box_xy=None,
                   wall_thickness=1.0, placement="jittered", jitter=0.15):
     """Random particles filling a spherical cap on a flat lattice wall.
 
@@ -94,7 +95,7 @@ def spherical_cap(theta_deg, volume, density=PAPER_DENSITY, seed=0, shear=0.0, z
         fluid = np.vstack(chunks)[:count]
     elif placement == "jittered":
         rng = np.random.default_rng(seed)
-        ball = _fcc_ball(r + 1.0, density)
+        ball = fcc_ball(r + 1.0, density)
         q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
         ball = ball @ q.T
         ball += rng.normal(scale=jitter * spacing(density), size=ball.shape)
@@ -106,7 +107,7 @@ def spherical_cap(theta_deg, volume, density=PAPER_DENSITY, seed=0, shear=0.0, z
     fluid[:, 0] += shear * (fluid[:, 2] - zb)
     lz = max(wall.box[2, 1], fluid[:, 2].max() + 2.0)
     pos = np.vstack([wall.positions, fluid])
-    types = np.concatenate([np.full(len(wall.positions), WALL), np.full(len(fluid), FLUID)])
+    types = np.concatenate([np.full(len(wall.positions), WALL_TYPE), np.full(len(fluid), FLUID_TYPE)])
     box = np.array([[0.0, lxy], [0.0, lxy], [0.0, lz]])
     return {"positions": pos, "types": types, "box": box, "z_base": zb, "center": c[:2],
             "radius": r, "base_radius": rb, "height": hc}
