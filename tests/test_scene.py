@@ -13,7 +13,7 @@ from pfsph.errors import DumpError, ParameterError
 
 
 def test_droplet_radius_and_density():
-    d = scene.droplet(radius=3.0, seed=1)
+    d = scene.droplet(radius=3.0, seed=1, placement="random")
     assert d.n_fluid == round(39.2 * 4 / 3 * np.pi * 27)
     r = np.linalg.norm(d.positions, axis=1)
     assert r.max() <= 3.0
@@ -22,7 +22,7 @@ def test_droplet_radius_and_density():
 
 
 def test_droplet_from_count_and_lattice():
-    d = scene.droplet(n_particles=902)
+    d = scene.droplet(n_particles=902, placement="random")
     assert d.metadata["parameters"]["radius"] == pytest.approx(1.77, abs=0.01)  # paper: 902 <-> 1.77 h
     lat = scene.droplet(radius=3.0, placement="lattice")
     assert lat.n_fluid == pytest.approx(39.2 * 4 / 3 * np.pi * 27, rel=0.05)
@@ -108,7 +108,7 @@ def test_prewet_rough_follows_surface():
 
 def test_place_droplet_resting_and_gap(tmp_path):
     w = scene.flat_wall(12.0, 12.0)
-    d = scene.droplet(radius=2.0, seed=4)
+    d = scene.droplet(radius=2.0, seed=4, placement="random")
     rest = scene.place_droplet(w, d)
     lifted = scene.place_droplet(w, d, gap=0.5)
     a = scene.spacing()
@@ -130,7 +130,7 @@ def test_place_droplet_resting_and_gap(tmp_path):
 
 def test_place_on_prewetted_removes_overlap():
     w = scene.prewet(scene.flat_wall(10.0, 10.0), 0.4, seed=0)
-    d = scene.droplet(radius=2.0, seed=0)
+    d = scene.droplet(radius=2.0, seed=0, placement="random")
     s = scene.place_droplet(w, d)
     fluid = s.positions[s.types == 1]
     assert fluid[-d.n_fluid:, 2].min() > w.metadata["wall_top"] + 0.4

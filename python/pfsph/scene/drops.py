@@ -18,7 +18,7 @@ from ..params import H, NUMBER_DENSITY
 from .core import FLUID, Scene
 
 
-def droplet(radius=None, n_particles=None, density=NUMBER_DENSITY, placement="random", seed=0,
+def droplet(radius=None, n_particles=None, density=NUMBER_DENSITY, placement="lattice", seed=0,
             center=(0.0, 0.0, 0.0)):
     """A spherical drop of fluid particles.
 
@@ -30,9 +30,10 @@ def droplet(radius=None, n_particles=None, density=NUMBER_DENSITY, placement="ra
         Particle count; the radius follows as ``(3 N / (4 pi n))**(1/3)``.
     density : float, optional
         Number density n, 1/h^3 (default :data:`pfsph.params.NUMBER_DENSITY`, 39.2).
-    placement : {"random", "lattice"}
-        Uniform random positions (the paper's start, to be relaxed), or an fcc
-        lattice of density n cut to the sphere.
+    placement : {"lattice", "random"}
+        An fcc lattice of density n cut to the sphere (default: ready to run), or
+        uniform random positions, the paper's start, whose local densities exceed
+        the van der Waals singularity until relaxed (:func:`relaxation_deck`).
     seed : int, optional
         Seed of the random placement.
     center : sequence of 3 floats, optional
