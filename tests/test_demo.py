@@ -1,10 +1,14 @@
-"""The demo's reference values and argument checks (no LAMMPS run; the demo itself is `make demo`)."""
+"""The demo's reference values, defaults and argument checks, and one short free-drop run through `pfsph demo`
+(the full sessile demo is `make demo`)."""
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
-from pfsph import demo
+from pfsph import cli, demo
+from pfsph.params import CALIBRATED, CALIBRATED_THETA, PAPER, s_sf_for_theta
 
 
 def test_reference_text_names_the_calibrated_window_and_the_papers_angle():
@@ -21,12 +25,34 @@ def test_reference_text_at_the_papers_s_ff_and_elsewhere():
 
 
 def test_calibrated_window_is_ordered_and_decreasing():
-    keys = sorted(demo.CALIBRATED_THETA)
+    keys = sorted(CALIBRATED_THETA)
     for k in keys:
-        advancing, receding = demo.CALIBRATED_THETA[k]
+        advancing, receding = CALIBRATED_THETA[k]
         assert advancing >= receding, k
-    centres = [sum(demo.CALIBRATED_THETA[k]) / 2 for k in keys]
+    centres = [sum(CALIBRATED_THETA[k]) / 2 for k in keys]
     assert centres == sorted(centres, reverse=True)
+
+
+def test_defaults_are_the_calibrated_set(capsys):
+    with pytest.raises(SystemExit):
+        demo.main(["--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"--s-sf S_SF fluid-solid strength s_sf (default {s_sf_for_theta(60.0):g}" in text
+    assert f"--s-ff S_FF fluid-fluid strength s_ff (default {CALIBRATED.s_ff:g}" in text
+    with pytest.raises(SystemExit):
+        demo.main(["--free-drop", "--help"])
+    assert f"--s S fluid-fluid strength s_ff (default {CALIBRATED.s_ff:g}" in " ".join(capsys.readouterr().out.split())
+
+
+def test_free_drop_runs_through_the_front_door(tmp_path, capsys):
+    out = tmp_path / "demo"
+    code = cli.main(["demo", "--free-drop", "--radius", "1.5", "--steps", "200", "--equil", "0", "--out", str(out)])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert f"s_ff = {CALIBRATED.s_ff}" in text and f"(paper: {PAPER.sigma} at s_ff = {PAPER.s_ff:g})" in text
+    result = json.loads((out / "result.json").read_text())
+    assert result["s_ff"] == CALIBRATED.s_ff and result["frames"] > 0
+    assert "pair_coeff      * * 0.078" in (out / "log.lammps").read_text()
 
 
 @pytest.mark.parametrize("argv, message", [

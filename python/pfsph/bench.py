@@ -4,11 +4,13 @@ All models run the same configuration in the same invocation (machines are
 noisy, so only ratios measured together mean something): an fcc lattice at
 number density 39.2 per h^3 (16,384 particles by default), cutoff h = 1,
 skin 0.1, periodic box, 300 steps, fixed time step, on 1 and 2 MPI ranks.
+The deck is ``inputs/bench_throughput.lmp`` (``-var model``, ``cells``, ``steps``).
 
-    python -m pfsph.bench [--cells 16] [--steps 300] [--ranks 1 2] [--json out.json]
+    pfsph bench [--cells 16] [--steps 300] [--ranks 1 2] [--json out.json]
 
-Prints particle-steps per second of each model and the ratio of pfsph to each
-baseline at equal ranks.  Nothing is asserted: this is a measurement.
+(or ``python -m pfsph.bench``).  Prints particle-steps per second of each model
+and the ratio of pfsph to each baseline at equal ranks.  Nothing is asserted:
+this is a measurement.
 """
 
 from __future__ import annotations
@@ -16,89 +18,35 @@ from __future__ import annotations
 import argparse
 import json
 import re
-import subprocess
+import sys
 import tempfile
 from pathlib import Path
 
-from .plugin import lammps_environment
-from .run import lmp_command
+from .errors import LogError
+from .params import NUMBER_DENSITY, include_path
+from .run import find_deck, run_deck
 
-NUMBER_DENSITY = 39.2  # particles per h^3, as in the paper
 FCC_ATOMS_PER_CELL = 4
+DECK = "bench_throughput.lmp"
 
-COMMON = """units lj
-atom_style {atom_style}
-boundary p p p
-lattice fcc {density}
-region box block 0 {cells} 0 {cells} 0 {cells}
-create_box 1 box
-create_atoms 1 box
-mass 1 1.0
-neighbor 0.1 bin
-neigh_modify every 1 delay 0 check yes
-comm_modify vel yes
-"""
-
-# pfsph: full model (summation density + vdW EOS, pressure, viscosity, cohesion)
-PFSPH = """velocity all create 0.01 4928 loop geom
-pair_style pfsph 1.0 cohesion shared
-pair_coeff 1 1 0.05 0.1
-fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975
-fix nve all nve
-timestep 0.005
-"""
-
-# LAMMPS SPH: summation density + Tait EOS + Morris viscosity
-SPH_TAIT = """set group all sph/rho 39.2
-velocity all create 0.01 4928 loop geom
-pair_style hybrid/overlay sph/rhosum 1 sph/taitwater/morris
-pair_coeff 1 1 sph/rhosum 1.0
-pair_coeff 1 1 sph/taitwater/morris 39.2 1.0 0.1 1.0
-fix integrate all sph
-timestep 0.005
-"""
-
-# LAMMPS many-body DPD: density + mDPD forces (cutoff 1, density cutoff 0.75)
-MDPD = """velocity all create 0.01 4928 loop geom
-pair_style hybrid/overlay mdpd/rhosum mdpd 1.0 1.0 9872598
-pair_coeff 1 1 mdpd/rhosum 0.75
-pair_coeff 1 1 mdpd -40 25 18.0 1.0 0.75
-fix integrate all mvv/dpd
-timestep 0.005
-"""
-
+#: model name (as printed) -> the deck's ``model`` variable
 MODELS = {
-    "pfsph": ("atomic", PFSPH),
-    "sph/taitwater/morris": ("sph", SPH_TAIT),
-    "mdpd": ("mdpd", MDPD),
+    "pfsph": "pfsph",
+    "sph/taitwater/morris": "sph_taitwater",
+    "mdpd": "mdpd",
 }
 
 LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
 
-def build_deck(model: str, cells: int, steps: int) -> str:
-    """LAMMPS input for one model on the shared benchmark configuration."""
-    atom_style, body = MODELS[model]
-    return (
-        COMMON.format(atom_style=atom_style, density=NUMBER_DENSITY, cells=cells)
-        + body
-        + "thermo 100\n"
-        + f"run {steps}\n"
-    )
-
-
 def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path) -> dict:
     """Run one model and return its loop time and particle-steps per second."""
-    deck = workdir / f"in.{model.replace('/', '_')}.{ranks}"
-    deck.write_text(build_deck(model, cells, steps))
-    cmd = lmp_command(ranks) + ["-in", str(deck), "-log", "none", "-nocite"]
-    proc = subprocess.run(
-        cmd, cwd=workdir, env=lammps_environment(), capture_output=True, text=True, timeout=1800
-    )
-    match = LOOP_RE.search(proc.stdout)
-    if proc.returncode != 0 or match is None:
-        tail = "\n".join((proc.stdout + proc.stderr).splitlines()[-15:])
-        raise RuntimeError(f"benchmark run of {model} on {ranks} ranks failed:\n{tail}")
+    run = run_deck(find_deck(DECK), workdir, nprocs=ranks, log_name="none", timeout=1800,
+                   variables={"model": MODELS[model], "cells": cells, "steps": steps,
+                              "params": include_path("paper")})
+    match = LOOP_RE.search(run.output)
+    if match is None:
+        raise LogError(f"benchmark run of {model} on {ranks} ranks printed no 'Loop time' line")
     seconds, _, nsteps, natoms = (float(g) for g in match.groups())
     return {
         "model": model,
@@ -110,10 +58,8 @@ def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path) -> 
     }
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        prog="python -m pfsph.bench", description=__doc__.split("\n\n")[0]
-    )
+def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench") -> int:
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
     parser.add_argument("--cells", type=int, default=16, help="fcc cells per side (16 -> 16,384 particles)")
     parser.add_argument("--steps", type=int, default=300, help="time steps per run")
     parser.add_argument("--ranks", type=int, nargs="+", default=[1, 2], help="MPI rank counts")
@@ -148,4 +94,6 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    from .cli import report_errors
+
+    sys.exit(report_errors(main))

@@ -1,36 +1,72 @@
-"""The ``pfsph`` command: build scenes, measure dumps, convert units.
+"""The ``pfsph`` command, the toolkit's one front door: scenes, measurements, units, parameters, the demo,
+the benchmark and the campaigns.
 
 Examples
 --------
 ::
 
-    pfsph scene droplet --radius 4.82 --wall flat --box 32 32 --out drop.data
-    pfsph scene rough-wall --box 128 64 --hurst 0.5 --rms 1.0 --seed 3 --out rough.data
+    pfsph scene droplet --radius 4.82 --placement lattice --box 32 32 --out drop.data
+    pfsph scene rough-wall --box 128 64 --hurst 0.5 --rms 1.0 --wall-seed 3 --out rough.data
     pfsph analyze contact-angle dump.drop --json angles.json --csv angles.csv
     pfsph analyze kinematics dump.slide --log log.lammps --window 300
     pfsph analyze surface-tension dump.free
     pfsph units 0.0001139 acceleration
+    pfsph params                          # the parameter sets; --write DIR writes the deck include files
+    pfsph demo --s-sf 0.01                # the sessile-drop demo; --free-drop for the free drop
+    pfsph bench --cells 8 --ranks 1
+    pfsph campaign status results/
+    pfsph campaign run contact-angle --list
 
 Results are printed as JSON (or written with ``--json``); ``--csv`` writes one
-row per frame.  Bad input ends with ``error: ...`` and exit status 2.
+row per frame.  Bad input ends with ``error: ...`` and exit status 2: the
+command catches the package's own errors (:class:`pfsph.errors.PfsphError`)
+and nothing else, so that a bug keeps its traceback.
+
+Defaults live in one place, the library's signatures (PySPH's pattern): an
+option that feeds a library parameter is declared with ``default=None`` and
+passed on only when given, so that the library's own default applies
+otherwise; its help shows that default, read with :func:`inspect.signature`.
 """
 
 import argparse
 import csv
+import importlib
+import inspect
 import json
+import subprocess
 import sys
+from pathlib import Path
 
+from . import scene
+from .errors import MissingFileError, ParameterError, PfsphError, UsageError
+from .params import FLUID_TYPE, NUMBER_DENSITY, WALL_TYPE
 
-from .errors import PfsphError
-from .scene import jsonable
-
-EPILOG = """Model units: h = m = 1 (kernel support and particle mass); number density 39.2 per h^3.
-Particle types: 1 = fluid, 2 = wall. Gravity of an inclined wall points along +x (eq. 23).
+EPILOG = f"""Model units: h = m = 1 (kernel support and particle mass); number density {NUMBER_DENSITY:g} per h^3.
+Particle types: {FLUID_TYPE} = fluid, {WALL_TYPE} = wall. Gravity of an inclined wall points along +x (eq. 23).
 See docs/toolkit.md for a walk-through."""
+
+#: options that name a file the command writes: their folder must exist before the command starts
+OUTPUT_OPTIONS = ("out", "json", "csv", "deck")
+#: the folder of the campaign drivers in a checkout, and its modules that are shared code, not drivers
+DRIVER_FOLDER = "calibration"
+DRIVER_HELPERS = {"common"}
+
+
+def report_errors(func, *args, **kwargs):
+    """Run ``func(*args, **kwargs)``; a pfsph error ends with ``error: <message>`` and exit status 2.
+
+    Only :class:`~pfsph.errors.PfsphError` is caught: any other exception is a bug and keeps its
+    traceback.  Returns ``func``'s exit status (0 where it returns None).
+    """
+    try:
+        return func(*args, **kwargs) or 0
+    except PfsphError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
 
 
 def _emit(args, summary, rows=None):
-    text = json.dumps(jsonable(summary), indent=2, sort_keys=True)
+    text = json.dumps(scene.jsonable(summary), indent=2, sort_keys=True)
     if getattr(args, "json", None):
         with open(args.json, "w", encoding="utf-8") as fh:
             fh.write(text + "\n")
@@ -41,54 +77,147 @@ def _emit(args, summary, rows=None):
             writer = csv.DictWriter(fh, fieldnames=list(rows[0].keys()) if rows else ["frame"])
             writer.writeheader()
             for row in rows:
-                writer.writerow(jsonable(row))
+                writer.writerow(scene.jsonable(row))
+
+
+def _check_outputs(args):
+    """A MissingFileError, before any work is done, if the folder of an output file does not exist."""
+    for dest in OUTPUT_OPTIONS:
+        path = getattr(args, dest, None)
+        if path and not Path(path).resolve().parent.is_dir():
+            raise MissingFileError(f"cannot write {str(path)!r}: its folder does not exist")
+
+
+# ----------------------------------------------------------------------------- defaults: the library's
+
+def library_default(feeds):
+    """Default of the library parameter ``feeds``, ``"module:callable:parameter"`` (module under pfsph).
+
+    Returns :data:`inspect.Parameter.empty` for a parameter without a default.
+    """
+    module, func, name = feeds.split(":")
+    target = getattr(importlib.import_module(f".{module}", __package__), func)
+    parameters = inspect.signature(target).parameters
+    if name not in parameters:
+        raise TypeError(f"pfsph.{module}.{func} has no parameter {name!r} (an option of the pfsph command feeds it)")
+    return parameters[name].default
+
+
+def _shown(value):
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, (tuple, list)):
+        return " ".join(_shown(v) for v in value)
+    return str(value)
+
+
+class _HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Help texts end with the library default of the parameter an option feeds (imported when shown)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        feeds = getattr(action, "feeds", None)
+        if feeds and text is not argparse.SUPPRESS:
+            default = library_default(feeds)
+            if default is not inspect.Parameter.empty and default is not None:
+                text += f" (default {_shown(default)})".replace("%", "%%")
+        return text
+
+
+class _Parser(argparse.ArgumentParser):
+    """The parser of ``pfsph`` and of every subcommand: the help formatter above, no abbreviated options
+    (``--wall`` must not read as ``--wall-thickness``)."""
+
+    def __init__(self, *args, formatter_class=_HelpFormatter, allow_abbrev=False, **kwargs):
+        super().__init__(*args, formatter_class=formatter_class, allow_abbrev=allow_abbrev, **kwargs)
+
+
+def _option(p, *flags, feeds, help, fill=False, **kwargs):
+    """Add an option that feeds the library parameter ``feeds`` (``"module:callable:parameter"``).
+
+    The option is declared with ``default=None``: a command passes it on only when given (:func:`_given`),
+    and the library's own default applies otherwise.  ``fill=True``: :func:`main` puts the library's
+    default in its place, for commands that pass every option on.
+    """
+    action = p.add_argument(*flags, default=None, help=help, **kwargs)
+    action.feeds = feeds
+    if fill:
+        p.set_defaults(_fill=(p.get_default("_fill") or ()) + ((action.dest, feeds),))
+    return action
+
+
+def _fill_library_defaults(args):
+    """Put the library's default in place of every ``fill=True`` option the user left out."""
+    for dest, feeds in getattr(args, "_fill", ()):
+        if getattr(args, dest) is None:
+            setattr(args, dest, library_default(feeds))
+
+
+def _given(args, *names, **renamed):
+    """Keyword arguments of a library call from the options the user gave: ``name`` or ``parameter="dest"``."""
+    pairs = {**{n: n for n in names}, **renamed}
+    return {param: getattr(args, dest) for param, dest in pairs.items() if getattr(args, dest, None) is not None}
+
+
+def _refuse(args, dests, reason):
+    """A UsageError if any of the options ``dests`` was given: ``reason`` says when they apply."""
+    given = ["--" + d.replace("_", "-") for d in dests if getattr(args, d, None) is not None]
+    if given:
+        raise UsageError(f"{', '.join(given)}: {reason}")
 
 
 # ----------------------------------------------------------------------------- scenes
 
-def _wall_from_args(args):
-    from . import scene
+WALL_OPTIONS = ("box", "lz", "thickness", "prewet")
+ROUGH_OPTIONS = ("hurst", "rms", "lambda_min", "lambda_max", "wall_seed")
 
+
+def _wall(args, kind):
+    """The ``flat`` or ``rough`` wall of the options given, prewetted with ``--prewet``."""
+    if args.box is None:
+        raise UsageError("a wall needs --box LX LY")
     lx, ly = args.box
-    if args.wall == "flat":
-        wall = scene.flat_wall(lx, ly, thickness=args.wall_thickness, density=args.density, lz=args.lz)
-    elif args.wall == "rough":
-        wall = scene.rough_wall(lx, ly, args.hurst, args.rms, args.lambda_min, args.lambda_max,
-                                thickness=args.wall_thickness, density=args.density, lz=args.lz,
-                                seed=args.wall_seed)
+    common = _given(args, "thickness", "density", "lz")
+    if kind == "flat":
+        _refuse(args, ROUGH_OPTIONS, "only for a rough wall (--wall rough)")
+        wall = scene.flat_wall(lx, ly, **common)
     else:
-        return None
-    if args.prewet:
-        wall = scene.prewet(wall, args.prewet, density=args.density, seed=args.seed)
-    return wall
+        missing = [f"--{d}" for d in ("hurst", "rms") if getattr(args, d) is None]
+        if missing:
+            raise UsageError(f"a rough wall needs {' and '.join(missing)}")
+        wall = scene.rough_wall(lx, ly, args.hurst, args.rms, **common,
+                                **_given(args, "lambda_min", "lambda_max", seed="wall_seed"))
+    if args.prewet is None:
+        return wall
+    return scene.prewet(wall, args.prewet, **_given(args, "density", "seed"))
 
 
 def _cmd_scene_droplet(args):
-    from . import scene
-
-    drop = scene.droplet(radius=args.radius, n_particles=args.particles, density=args.density,
-                         placement=args.placement, seed=args.seed)
-    wall = _wall_from_args(args)
-    result = drop if wall is None else scene.place_droplet(wall, drop, gap=args.gap)
+    drop = scene.droplet(**_given(args, "radius", "density", "placement", "seed", n_particles="particles"))
+    if args.wall == "none":
+        _refuse(args, WALL_OPTIONS + ROUGH_OPTIONS + ("gap",), "only for a drop on a wall (--wall flat or rough)")
+        result = drop
+    else:
+        result = scene.place_droplet(_wall(args, args.wall), drop, **_given(args, "gap"))
     data, meta = result.write(args.out)
     _emit(args, {"data": str(data), "metadata": str(meta), "counts": result.counts(),
                  "radius": drop.metadata["parameters"]["radius"]})
 
 
 def _cmd_scene_wall(args):
-    wall = _wall_from_args(args)
+    if args.prewet is None:
+        _refuse(args, ("seed",), "only with --prewet (it seeds the film)")
+    wall = _wall(args, args.kind)
     data, meta = wall.write(args.out)
     _emit(args, {"data": str(data), "metadata": str(meta), "counts": wall.counts(),
                  "measured": wall.metadata.get("measured")})
 
 
 def _cmd_scene_relax(args):
-    from . import scene
-
-    box = scene.random_box(args.length, density=args.density, seed=args.seed)
+    box = scene.random_box(args.length, **_given(args, "density", "seed"))
     data, meta = box.write(args.out)
-    deck = scene.relaxation_deck(str(data), args.relaxed, viscosity=args.viscosity, v_stop=args.v_stop,
-                                 max_steps=args.max_steps, density=args.density)
+    deck = scene.relaxation_deck(str(data), args.relaxed,
+                                 **_given(args, "viscosity", "v_stop", "max_steps", "density"))
     with open(args.deck, "w", encoding="utf-8") as fh:
         fh.write(deck)
     _emit(args, {"data": str(data), "metadata": str(meta), "deck": args.deck, "counts": box.counts()})
@@ -108,7 +237,7 @@ def _cmd_contact_angle(args):
     run = ContactAngle(u, verbose=not args.quiet, downhill_deg=args.downhill, density=args.density,
                        base_offset=args.base_offset, film_height=args.film_height).run(**_frames(args))
     r = run.results
-    _emit(args, {"dump": args.dump, "frames": len(r.frames), "summary": r.summary, "units": "degrees",
+    _emit(args, {"dump": args.dump, "frames": run.n_frames, "summary": r.summary, "units": "degrees",
                  "last": {k: r[k][-1] for k in ("theta_cap", "theta_cap_err", "theta_mean", "theta_std",
                                                 "theta_advancing", "theta_receding", "theta_max", "theta_min")},
                  "last_sections": r.theta_sections[-1]}, run.table())
@@ -127,7 +256,7 @@ def _cmd_kinematics(args):
     run = DropKinematics(u, window=args.window, times=times, downhill_deg=args.downhill,
                          film_height=args.film_height, verbose=not args.quiet).run(**_frames(args))
     r = run.results
-    _emit(args, {"dump": args.dump, "frames": len(r.times), "window": r.window, "v_max": r.v_max,
+    _emit(args, {"dump": args.dump, "frames": run.n_frames, "window": r.window, "v_max": r.v_max,
                  "t_v_max": r.t_v_max, "mean_velocity": r.mean_velocity, "mean_velocity_err": r.mean_velocity_err,
                  "mean_velocity_com": r.mean_velocity_com, "units": "h, model time"}, run.table())
 
@@ -140,7 +269,7 @@ def _cmd_film(args):
     run = FilmAnalysis(u, density=args.density, cell=args.cell, film_height=args.film_height,
                        verbose=not args.quiet).run(**_frames(args))
     r = run.results
-    _emit(args, {"dump": args.dump, "frames": len(r.times), "film_fraction": r.film_fraction[-1],
+    _emit(args, {"dump": args.dump, "frames": run.n_frames, "film_fraction": r.film_fraction[-1],
                  "mean_thickness": r.mean_thickness[-1], "coverage": r.coverage[-1],
                  "profile_x": r.profile_x, "profile": r.profile, "units": "h"}, run.table())
 
@@ -152,7 +281,7 @@ def _cmd_surface_tension(args):
     u = dumpio.open_dump(args.dump, columns=dumpio.STRESS_COLUMNS)
     run = SurfaceTension(u, radius=args.radius, density=args.density, verbose=not args.quiet).run(**_frames(args))
     r = run.results
-    _emit(args, {"dump": args.dump, "frames": len(r.times), "sigma_mean": r.sigma_mean, "sigma_std": r.sigma_std,
+    _emit(args, {"dump": args.dump, "frames": run.n_frames, "sigma_mean": r.sigma_mean, "sigma_std": r.sigma_std,
                  "pressure_mean": r.pressure_mean, "radius": r.radius[-1], "r_v": r.r_v[-1],
                  "units": "model units (h = m = 1)"}, run.table())
 
@@ -177,116 +306,246 @@ def _cmd_plot_drop(args):
     from .figures import plot_drop_views
 
     u = dumpio.open_dump(args.dump)
+    n = u.trajectory.n_frames
+    if not -n <= args.frame < n:
+        raise ParameterError(f"--frame {args.frame}: {args.dump} has {n} frames (0 ... {n - 1}, or -1 for the last)")
     u.trajectory[args.frame]
     fig = plot_drop_views(u.atoms.positions, u.atoms.types.astype(int))
     fig.savefig(args.out, dpi=150)
     _emit(args, {"figure": args.out, "frame": int(u.trajectory.ts.frame)})
 
 
+# ----------------------------------------------------------------------------- params, demo, bench
+
+def _cmd_params(args):
+    from . import params
+
+    return params._main(args.argv)
+
+
+def _cmd_demo(args):
+    from . import demo
+
+    return demo.main(args.argv, prog="pfsph demo")
+
+
+def _cmd_bench(args):
+    from . import bench
+
+    return bench.main(args.argv, prog="pfsph bench")
+
+
+# ----------------------------------------------------------------------------- campaigns
+
+def _cmd_campaign_status(args):
+    from . import campaign
+
+    folder = Path(args.results)
+    if not folder.is_dir():
+        raise MissingFileError(f"results folder {str(folder)!r} does not exist")
+    summaries = [campaign.summary(path) for path in sorted(folder.rglob("*.csv"))]
+    if args.json:
+        Path(args.json).write_text(json.dumps(scene.jsonable(summaries), indent=2) + "\n", encoding="utf-8")
+    if not summaries:
+        print(f"no results tables (*.csv) under {folder}")
+        return 0
+    lines = [(f"{folder}/", "rows", "status", "wall s", "core-h")]
+    for s in summaries:
+        status = ", ".join(f"{count} {key}" for key, count in _status_counts(s["status"]).items())
+        lines.append((str(Path(s["table"]).relative_to(folder)), str(s["rows"]), status,
+                      f"{s['wall_s']:.0f}", f"{s['core_hours']:.2f}"))
+    lines.append((f"total, {len(summaries)} tables", str(sum(s["rows"] for s in summaries)), "",
+                  f"{sum(s['wall_s'] for s in summaries):.0f}", f"{sum(s['core_hours'] for s in summaries):.2f}"))
+    widths = [max(len(line[i]) for line in lines) for i in range(5)]
+    for line in lines:
+        print(f"{line[0]:<{widths[0]}}  {line[1]:>{widths[1]}}  {line[2]:<{widths[2]}}  "
+              f"{line[3]:>{widths[3]}}  {line[4]:>{widths[4]}}".rstrip())
+    return 0
+
+
+def _status_counts(status):
+    """Rows per status, the long ones cut to their first clause ("analysis failed: DropNotOnWallError: ...")."""
+    counts = {}
+    for key, n in sorted(status.items()):
+        short = "without status" if key == "-" else key.split(":")[0].strip()
+        counts[short] = counts.get(short, 0) + n
+    return counts
+
+
+def _checkout():
+    """The pfsph checkout around the working directory: the folder holding calibration/ and inputs/."""
+    here = Path.cwd().resolve()
+    for folder in (here, *here.parents):
+        if (folder / DRIVER_FOLDER).is_dir() and (folder / "inputs").is_dir():
+            return folder
+    raise MissingFileError(f"pfsph campaign run needs a pfsph checkout: no {DRIVER_FOLDER}/ beside inputs/ in "
+                           f"{here} or above (the drivers are not installed with the package)")
+
+
+def _cmd_campaign_run(args):
+    root = _checkout()
+    drivers = sorted(p.stem for p in (root / DRIVER_FOLDER).glob("*.py")
+                     if p.stem not in DRIVER_HELPERS and not p.stem.startswith("_"))
+    if args.driver is None:
+        print("\n".join(name.replace("_", "-") for name in drivers))
+        return 0
+    name = args.driver.removesuffix(".py").replace("-", "_")
+    if name not in drivers:
+        raise UsageError(f"no driver {args.driver!r} in {root / DRIVER_FOLDER}: choose one of "
+                         + ", ".join(d.replace("_", "-") for d in drivers))
+    return subprocess.run([sys.executable, str(root / DRIVER_FOLDER / f"{name}.py"), *args.args],
+                          cwd=root, check=False).returncode
+
+
 # ----------------------------------------------------------------------------- parser
 
-def _add_scene_common(p, wall_default):
-    p.add_argument("--out", required=True, help="data file to write (a .json with metadata goes beside it)")
-    p.add_argument("--density", type=float, default=39.2, help="number density n, particles per h^3 (39.2)")
-    p.add_argument("--seed", type=int, default=0, help="seed of random placement (drop, film)")
-    p.add_argument("--wall", choices=["flat", "rough", "none"], default=wall_default, help="wall under the drop")
-    p.add_argument("--box", type=float, nargs=2, metavar=("LX", "LY"), default=(32.0, 32.0),
-                   help="periodic box lengths in x and y, h (32 32)")
-    p.add_argument("--lz", type=float, default=16.0, help="box height, h (16)")
-    p.add_argument("--wall-thickness", type=float, default=1.0, help="wall thickness, h, at least 1 (1)")
-    p.add_argument("--hurst", type=float, default=0.5, help="rough wall: Hurst exponent in (0, 1) (0.5)")
-    p.add_argument("--rms", type=float, default=1.0, help="rough wall: rms height, h (1)")
-    p.add_argument("--lambda-min", type=float, default=None, help="rough wall: short cut-off wavelength, h")
-    p.add_argument("--lambda-max", type=float, default=None, help="rough wall: long cut-off wavelength, h")
-    p.add_argument("--wall-seed", type=int, default=0, help="rough wall: seed of the spectral synthesis (0)")
-    p.add_argument("--prewet", type=float, default=0.0, help="film thickness on the wall, h (paper: 0.3-0.5)")
+def _add_outputs(p, out_help="data file to write (a .json with metadata goes beside it)"):
+    p.add_argument("--out", required=True, help=out_help)
     p.add_argument("--json", help="write the summary here instead of printing it")
+
+
+def _add_wall_options(p, builder, box_required):
+    g = p.add_argument_group("wall")
+    g.add_argument("--box", type=float, nargs=2, metavar=("LX", "LY"), required=box_required,
+                   help="periodic box lengths in x and y, h (the paper: 32 32 or 128 64)")
+    _option(g, "--lz", type=float, feeds=f"scene:{builder}:lz", help="box height, h")
+    _option(g, "--thickness", "--wall-thickness", type=float, feeds=f"scene:{builder}:thickness",
+            help="wall depth below its surface (its lowest point, if rough), h; at least h")
+    _option(g, "--prewet", type=float, metavar="T", feeds="scene:prewet:thickness",
+            help="cover the wall with a fluid film of thickness T, h (the paper: 0.3-0.5)")
+
+
+def _add_rough_options(p, required):
+    g = p.add_argument_group("rough wall (self-affine, by spectral synthesis)")
+    _option(g, "--hurst", type=float, required=required, feeds="scene:rough_wall:hurst",
+            help="Hurst exponent zeta in (0, 1) (the paper: 0.25, 0.5, 0.75)")
+    _option(g, "--rms", type=float, required=required, feeds="scene:rough_wall:rms", help="rms height, h")
+    _option(g, "--lambda-min", type=float, feeds="scene:rough_wall:lambda_min",
+            help="short cut-off wavelength, h (default 4 particle spacings, about 1.2 h)")
+    _option(g, "--lambda-max", type=float, feeds="scene:rough_wall:lambda_max",
+            help="long cut-off wavelength, h (default min(LX, LY))")
+    _option(g, "--wall-seed", type=int, feeds="scene:rough_wall:seed", help="seed of the spectral synthesis")
+
+
+def _add_scene_parsers(sub):
+    p = sub.add_parser("scene", help="write a LAMMPS data file (+ JSON metadata) to start a run from")
+    scs = p.add_subparsers(dest="scene", metavar="KIND", required=True)
+
+    p = scs.add_parser("droplet", help="a spherical drop, bare or resting on a flat, rough or prewetted wall",
+                       epilog="Example: pfsph scene droplet --radius 4.82 --placement lattice --box 32 32 "
+                              "--out drop.data")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--radius", type=float, help="drop radius R, h")
+    g.add_argument("--particles", type=int, help="number of drop particles (the radius follows from the density)")
+    _option(p, "--placement", choices=["random", "lattice"], feeds="scene:droplet:placement",
+            help="random positions, the paper's start, which must be relaxed first (relax-deck): their local "
+                 "densities exceed the van der Waals EOS singularity; or an fcc lattice cut to the sphere")
+    _option(p, "--seed", type=int, feeds="scene:droplet:seed", help="seed of the random drop and of the film")
+    _option(p, "--density", type=float, feeds="scene:droplet:density",
+            help="number density n of drop, wall and film, per h^3")
+    p.add_argument("--wall", choices=["flat", "rough", "none"], default="flat",
+                   help="the wall under the drop (default flat); none: the bare drop in its own box")
+    _option(p, "--gap", type=float, feeds="scene:place_droplet:gap",
+            help="height of the drop above its resting position on the wall, h")
+    _add_wall_options(p, "flat_wall", box_required=False)
+    _add_rough_options(p, required=False)
+    _add_outputs(p)
+    p.set_defaults(func=_cmd_scene_droplet)
+
+    for kind, help_text, epilog in (
+            ("flat", "a flat wall slab tiling the periodic box", None),
+            ("rough", "a self-affine rough wall by spectral synthesis (measured zeta in the JSON)",
+             "Example: pfsph scene rough-wall --box 128 64 --hurst 0.75 --rms 1 --out rough.data")):
+        builder = f"{kind}_wall"
+        p = scs.add_parser(f"{kind}-wall", help=help_text, epilog=epilog)
+        _add_wall_options(p, builder, box_required=True)
+        if kind == "rough":
+            _add_rough_options(p, required=True)
+        _option(p, "--density", type=float, feeds=f"scene:{builder}:density",
+                help="number density of wall and film, per h^3")
+        _option(p, "--seed", type=int, feeds="scene:prewet:seed", help="seed of the film positions, with --prewet")
+        _add_outputs(p)
+        p.set_defaults(func=_cmd_scene_wall, kind=kind)
+
+    p = scs.add_parser("relax-deck", help="random periodic fluid box + the LAMMPS deck that relaxes it")
+    p.add_argument("--length", type=float, required=True, help="cube edge, h")
+    p.add_argument("--deck", required=True, help="LAMMPS input file to write")
+    p.add_argument("--relaxed", default="relaxed.data", help="data file the deck writes (default relaxed.data)")
+    _option(p, "--viscosity", type=float, feeds="scene:relaxation_deck:viscosity", help="relaxation viscosity")
+    _option(p, "--v-stop", type=float, feeds="scene:relaxation_deck:v_stop",
+            help="stop when all speeds are below this")
+    _option(p, "--max-steps", type=int, feeds="scene:relaxation_deck:max_steps", help="at most this many steps")
+    _option(p, "--density", type=float, feeds="scene:random_box:density", help="number density, per h^3")
+    _option(p, "--seed", type=int, feeds="scene:random_box:seed", help="seed of the random positions")
+    _add_outputs(p, "data file of the random box")
+    p.set_defaults(func=_cmd_scene_relax)
 
 
 def _add_analysis_common(p):
     p.add_argument("dump", help="LAMMPS dump custom file (id type x y z ...)")
-    p.add_argument("--start", type=int, default=None, help="first frame")
-    p.add_argument("--stop", type=int, default=None, help="stop before this frame")
-    p.add_argument("--step", type=int, default=None, help="frame stride")
-    p.add_argument("--density", type=float, default=39.2, help="number density, per h^3 (39.2)")
+    p.add_argument("--start", type=int, help="first frame")
+    p.add_argument("--stop", type=int, help="stop before this frame")
+    p.add_argument("--step", type=int, help="frame stride")
     p.add_argument("--json", help="write the summary JSON here instead of printing it")
     p.add_argument("--csv", help="write one row per frame here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _add_analysis_parsers(sub):
+    p = sub.add_parser("analyze", help="measure a dump trajectory")
+    ans = p.add_subparsers(dest="analysis", metavar="MEASUREMENT", required=True)
+    density = ("--density", "density", "number density, per h^3")
+    film = ("--film-height", "film_height", "fluid columns lower than this are film, h")
+    # command, its function, the library callable its options feed, those options (flag, parameter, help),
+    # help, epilog
+    for name, func, feeds, options, help_text, epilog in (
+            ("contact-angle", _cmd_contact_angle, "analysis.contact_angle:measure_contact_angle",
+             [density, ("--downhill", "downhill_deg", "downhill direction in x-y, degrees, 0 = +x"),
+              ("--base-offset", "base_offset",
+               "surface plane above the top wall layer, h (default half the particle spacing)"),
+              ("--film-height", "film_height",
+               "cut fluid columns lower than this (h) from the drop: use on prewetted walls")],
+             "contact angles: cap fit and the paper's four-section method",
+             "Example: pfsph analyze contact-angle dump.drop --csv angles.csv"),
+            ("kinematics", _cmd_kinematics, "analysis.kinematics:DropKinematics",
+             [("--window", "window", "velocity window, time units (default the span / 5)"),
+              ("--downhill", "downhill_deg", "direction of motion in x-y, degrees, 0 = +x"), film],
+             "centre of mass, front, rear and velocity of the main drop", None),
+            ("film", _cmd_film, "analysis.film:FilmAnalysis",
+             [density, ("--cell", "cell", "cell size of the thickness map, h"), film],
+             "film left on the wall: mass fraction, thickness map and profile", None),
+            ("surface-tension", _cmd_surface_tension, "analysis.surface_tension:SurfaceTension",
+             [density, ("--radius", "radius", "drop radius R, h (default from the drop volume)")],
+             "virial pressure (eq. 25) and sigma = R dP / 2 of a free drop",
+             "The dump needs c_stress[1] c_stress[2] c_stress[3] (compute stress/atom NULL).")):
+        p = ans.add_parser(name, help=help_text, epilog=epilog)
+        _add_analysis_common(p)
+        for flag, param, text in options:
+            _option(p, flag, type=float, feeds=f"{feeds}:{param}", fill=True, help=text)
+        p.set_defaults(func=func)
+    ans.choices["kinematics"].add_argument("--log", help="LAMMPS log with Step and Time columns "
+                                                         "(needed with fix pfsph/dt)")
+
+
+def _add_passthrough(sub, name, help_text, func):
+    """A command that hands every argument to the parser of another module (``pfsph NAME --help`` shows it).
+
+    Its own parser has no options: its one prefix character, NUL, cannot occur in a command-line argument,
+    so every argument, ``--help`` included, reaches the module's parser as it was typed.
+    """
+    p = sub.add_parser(name, help=help_text, add_help=False, prefix_chars="\0")
+    p.add_argument("argv", nargs="*")
+    p.set_defaults(func=func)
+
+
 def build_parser():
     """The argument parser of the ``pfsph`` command."""
-    parser = argparse.ArgumentParser(
-        prog="pfsph", description="Scenes and measurements for pairwise-force SPH drops on walls "
-                                  "(Kordilla, Tartakovsky & Geyer 2013) run with LAMMPS.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    sub.required = True
-
-    sc = sub.add_parser("scene", help="write a LAMMPS data file (+ JSON metadata) to start a run from")
-    scs = sc.add_subparsers(dest="scene", metavar="KIND")
-    scs.required = True
-    p = scs.add_parser("droplet", help="a spherical drop, optionally resting on a flat/rough/prewetted wall",
-                       epilog="Example: pfsph scene droplet --radius 4.82 --wall flat --box 32 32 --out drop.data")
-    g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--radius", type=float, help="drop radius R, h")
-    g.add_argument("--particles", type=int, help="number of drop particles (radius follows from density)")
-    p.add_argument("--placement", choices=["random", "lattice"], default="lattice",
-                   help="an fcc lattice (default) or random positions, the paper's start: random "
-                        "ones must be relaxed first (relax-deck), since their local densities "
-                        "exceed the van der Waals EOS singularity")
-    p.add_argument("--gap", type=float, default=0.0, help="height of the drop above its resting position, h")
-    _add_scene_common(p, "flat")
-    p.set_defaults(func=_cmd_scene_droplet)
-    p = scs.add_parser("flat-wall", help="a flat wall slab tiling the periodic box")
-    _add_scene_common(p, "flat")
-    p.set_defaults(func=_cmd_scene_wall, wall="flat")
-    p = scs.add_parser("rough-wall", help="a self-affine rough wall by spectral synthesis (measured zeta in JSON)",
-                       epilog="Example: pfsph scene rough-wall --box 128 64 --hurst 0.75 --rms 1 --out rough.data")
-    _add_scene_common(p, "rough")
-    p.set_defaults(func=_cmd_scene_wall, wall="rough")
-    p = scs.add_parser("relax-deck", help="random periodic fluid box + the LAMMPS deck that relaxes it")
-    p.add_argument("--length", type=float, required=True, help="cube edge, h")
-    p.add_argument("--out", required=True, help="data file of the random box")
-    p.add_argument("--deck", required=True, help="LAMMPS input file to write")
-    p.add_argument("--relaxed", default="relaxed.data", help="data file the deck writes (relaxed.data)")
-    p.add_argument("--viscosity", type=float, default=1.0, help="relaxation viscosity (1.0)")
-    p.add_argument("--v-stop", type=float, default=1e-4, help="stop when all speeds are below this (1e-4)")
-    p.add_argument("--max-steps", type=int, default=20000, help="at most this many steps (20000)")
-    p.add_argument("--density", type=float, default=39.2, help="number density, per h^3 (39.2)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random positions")
-    p.add_argument("--json", help="write the summary here instead of printing it")
-    p.set_defaults(func=_cmd_scene_relax)
-
-    an = sub.add_parser("analyze", help="measure a dump trajectory")
-    ans = an.add_subparsers(dest="analysis", metavar="MEASUREMENT")
-    ans.required = True
-    p = ans.add_parser("contact-angle", help="contact angles: cap fit and the paper's four-section method",
-                       epilog="Example: pfsph analyze contact-angle dump.drop --csv angles.csv")
-    _add_analysis_common(p)
-    p.add_argument("--downhill", type=float, default=0.0, help="downhill direction in x-y, degrees (0 = +x)")
-    p.add_argument("--base-offset", type=float, default=None,
-                   help="surface plane above the top wall layer, h (half the particle spacing)")
-    p.add_argument("--film-height", type=float, default=None,
-                   help="cut fluid columns lower than this (h) from the drop: use on prewetted walls")
-    p.set_defaults(func=_cmd_contact_angle)
-    p = ans.add_parser("kinematics", help="centre of mass, front, rear and velocity of the main drop")
-    _add_analysis_common(p)
-    p.add_argument("--log", help="LAMMPS log with Step and Time columns (needed with fix pfsph/dt)")
-    p.add_argument("--window", type=float, default=None, help="velocity window, time units (span / 5)")
-    p.add_argument("--downhill", type=float, default=0.0, help="direction of motion in x-y, degrees (0 = +x)")
-    p.add_argument("--film-height", type=float, default=1.0, help="fluid columns lower than this are film, h")
-    p.set_defaults(func=_cmd_kinematics)
-    p = ans.add_parser("film", help="film left on the wall: mass fraction, thickness map and profile")
-    _add_analysis_common(p)
-    p.add_argument("--cell", type=float, default=1.0, help="cell size of the thickness map, h (1)")
-    p.add_argument("--film-height", type=float, default=1.0, help="fluid columns lower than this are film, h")
-    p.set_defaults(func=_cmd_film)
-    p = ans.add_parser("surface-tension", help="virial pressure (eq. 25) and sigma = R dP / 2 of a free drop",
-                       epilog="The dump needs c_stress[1] c_stress[2] c_stress[3] (compute stress/atom NULL).")
-    _add_analysis_common(p)
-    p.add_argument("--radius", type=float, default=None, help="drop radius R, h (from the drop volume)")
-    p.set_defaults(func=_cmd_surface_tension)
+    parser = _Parser(prog="pfsph", description="Scenes and measurements for pairwise-force SPH drops on walls "
+                                               "(Kordilla, Tartakovsky & Geyer 2013) run with LAMMPS.",
+                     epilog=EPILOG)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    _add_scene_parsers(sub)
+    _add_analysis_parsers(sub)
 
     p = sub.add_parser("units", help="convert a value between model units and SI (paper's scale)")
     p.add_argument("value", type=float)
@@ -296,27 +555,48 @@ def build_parser():
     p.set_defaults(func=_cmd_units)
 
     p = sub.add_parser("plot", help="figures")
-    ps = p.add_subparsers(dest="plot", metavar="FIGURE")
-    ps.required = True
+    ps = p.add_subparsers(dest="plot", metavar="FIGURE", required=True)
     q = ps.add_parser("drop", help="side and top view of one dump frame, coloured by type")
     q.add_argument("dump")
-    q.add_argument("--frame", type=int, default=-1, help="frame index (-1 = last)")
+    q.add_argument("--frame", type=int, default=-1, help="frame index (default -1, the last)")
     q.add_argument("--out", required=True, help="image file (png, pdf, svg)")
     q.add_argument("--json", help="write the summary here instead of printing it")
     q.set_defaults(func=_cmd_plot_drop)
+
+    _add_passthrough(sub, "params", "print the model's parameter sets (--write DIR: the deck include files)",
+                     _cmd_params)
+    _add_passthrough(sub, "demo", "run the sessile-drop demo (--free-drop: the free drop); --help for its options",
+                     _cmd_demo)
+    _add_passthrough(sub, "bench", "throughput of pfsph against LAMMPS's SPH and mDPD styles; --help for options",
+                     _cmd_bench)
+
+    p = sub.add_parser("campaign", help="campaigns: the drivers and the results tables they fill")
+    cs = p.add_subparsers(dest="campaign", metavar="ACTION", required=True)
+    q = cs.add_parser("status", help="rows, status counts and cost of every results table (CSV) under a folder")
+    q.add_argument("results", nargs="?", default="results", metavar="RESULTS_DIR",
+                   help="folder of the tables (default results)")
+    q.add_argument("--json", help="also write the summaries here")
+    q.set_defaults(func=_cmd_campaign_status)
+    q = cs.add_parser("run", help=f"run a driver of {DRIVER_FOLDER}/ from the checkout's root with this python",
+                      epilog=f"Example: pfsph campaign run contact-angle --only R2-s0.06. Drivers: the .py files of "
+                             f"{DRIVER_FOLDER}/ except {', '.join(sorted(DRIVER_HELPERS))}.py.")
+    q.add_argument("driver", nargs="?", metavar="DRIVER",
+                   help="driver name, e.g. contact-angle or contact_angle; without one: list the drivers")
+    q.add_argument("args", nargs=argparse.REMAINDER, help="the driver's own arguments (e.g. --list, --only NAME)")
+    q.set_defaults(func=_cmd_campaign_run)
     return parser
+
+
+def _dispatch(args):
+    _fill_library_defaults(args)
+    _check_outputs(args)
+    return args.func(args)
 
 
 def main(argv=None):
     """Entry point of the ``pfsph`` console script; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        args.func(args)
-    except (PfsphError, OSError, ValueError, IndexError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    args = build_parser().parse_args(argv)
+    return report_errors(_dispatch, args)
 
 
 if __name__ == "__main__":

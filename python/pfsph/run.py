@@ -14,7 +14,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import PfsphError
+from .errors import MissingFileError, ParameterError, PfsphError
 from .plugin import lammps_environment
 
 STEP_RE = re.compile(r"^\s*(\d+)\s+[-+0-9.eE]")
@@ -42,22 +42,23 @@ def find_deck(name: str) -> Path:
         path = base / "inputs" / name
         if path.is_file():
             return path
-    raise FileNotFoundError(f"inputs/{name} not found: reinstall pfsph (pip install .)")
+    raise MissingFileError(f"inputs/{name} not found in {Path.cwd()} nor in the installed package: "
+                           "reinstall pfsph (pip install .)")
 
 
 def lmp_command(nprocs: int = 1) -> list[str]:
     """``lmp`` of the active environment, behind ``mpiexec -n nprocs`` when nprocs > 1."""
     if nprocs < 1:
-        raise ValueError(f"nprocs must be >= 1, not {nprocs}")
+        raise ParameterError(f"nprocs must be >= 1, not {nprocs}")
     bindir = str(Path(sys.executable).parent)
     lmp = shutil.which("lmp", path=bindir) or shutil.which("lmp")
     if lmp is None:
-        raise FileNotFoundError("no 'lmp' executable found: pip install lammps==2025.7.22.4.0")
+        raise MissingFileError("no 'lmp' executable found: pip install lammps==2025.7.22.4.0")
     if nprocs == 1:
         return [lmp]
     mpiexec = shutil.which("mpiexec", path=bindir) or shutil.which("mpiexec")
     if mpiexec is None:
-        raise FileNotFoundError("no 'mpiexec' found: pip install mpich")
+        raise MissingFileError("no 'mpiexec' found: pip install mpich")
     return [mpiexec, "-n", str(nprocs), lmp]
 
 
@@ -96,10 +97,12 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
     ------
     LammpsRunError
         If LAMMPS exits non-zero; the message quotes its ERROR line.
+    MissingFileError
+        If the deck, ``lmp`` or ``mpiexec`` is missing (a :class:`FileNotFoundError` too).
     """
     deck = Path(deck).resolve()
     if not deck.is_file():
-        raise FileNotFoundError(f"input deck {str(deck)!r} does not exist")
+        raise MissingFileError(f"input deck {str(deck)!r} does not exist")
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     cmd = lmp_command(nprocs) + ["-in", str(deck), "-log", log_name, "-nocite"]
