@@ -4,7 +4,7 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.pfsph-installed
-SOURCES := CMakeLists.txt pyproject.toml $(wildcard lammps-package/*.cpp lammps-package/*.h python/pfsph/*.py python/pfsph/*/*.py)
+SOURCES := CMakeLists.txt pyproject.toml $(wildcard lammps-package/*.cpp lammps-package/*.h python/pfsph/*.py python/pfsph/*/*.py inputs/*.lmp)
 
 .PHONY: all install demo test bench clean lammps-openmpi test-openmpi
 
@@ -22,13 +22,13 @@ $(STAMP): $(VENV)/bin/python $(SOURCES)
 install: $(STAMP)
 
 demo: install
-	$(PY) -m pfsph.demo
+	$(VENV)/bin/pfsph demo
 
 test: install
 	$(PY) -m pytest -q tests
 
 bench: install
-	$(PY) -m pfsph.bench
+	$(VENV)/bin/pfsph bench
 
 # LAMMPS from Debian's source package built with Open MPI (cached in
 # /var/cache/pfsph by version), pfsph as its plugin and compiled into it

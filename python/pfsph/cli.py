@@ -320,7 +320,7 @@ def _cmd_plot_drop(args):
 def _cmd_params(args):
     from . import params
 
-    return params._main(args.argv)
+    return params.main(args.argv, prog="pfsph params")
 
 
 def _cmd_demo(args):

@@ -216,8 +216,9 @@ def include_path(name: str = "calibrated") -> Path:
     return find_deck(f"params_{name}.lmp")
 
 
-def _main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pfsph.params",
+def main(argv=None, prog="python -m pfsph.params") -> int:
+    """Print the parameter sets as JSON, or write the deck include files (``--write DIR``)."""
+    parser = argparse.ArgumentParser(prog=prog,
                                      description="print the model's parameter sets, or write the deck include files")
     parser.add_argument("--write", type=Path, nargs="?", const=Path("inputs"), metavar="DIR",
                         help="write params_<set>.lmp for every set into DIR (default inputs/)")
@@ -237,4 +238,4 @@ def _main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(_main())
+    sys.exit(main())
