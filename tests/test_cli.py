@@ -303,11 +303,11 @@ def test_campaign_status_sums_the_tables(tmp_path, capsys):
 
 @pytest.fixture
 def checkout(tmp_path, monkeypatch):
-    """A fake checkout: inputs/, calibration/common.py and a driver that records its arguments."""
+    """A fake checkout: inputs/, calibration/_shared.py (not a driver) and a driver that records its arguments."""
     (tmp_path / "inputs").mkdir()
     drivers = tmp_path / "calibration"
     drivers.mkdir()
-    (drivers / "common.py").write_text("")
+    (drivers / "_shared.py").write_text("")
     (drivers / "echo_args.py").write_text(
         "import json, os, sys\n"
         "open('record.json', 'w').write(json.dumps({'argv': sys.argv[1:], 'cwd': os.getcwd(),"
@@ -327,8 +327,8 @@ def test_campaign_run_forwards_to_the_driver(checkout, capsys):
     assert run(["campaign", "run", "echo_args", "--fail"], capsys)[0] == 3
     code, out, _ = run(["campaign", "run"], capsys)
     assert code == 0 and out.split() == ["echo-args"]
-    code, _, err = run(["campaign", "run", "common"], capsys)
-    assert code == 2 and "no driver 'common'" in err and "echo-args" in err
+    code, _, err = run(["campaign", "run", "_shared"], capsys)
+    assert code == 2 and "no driver '_shared'" in err and "echo-args" in err
 
 
 def test_campaign_run_needs_a_checkout(tmp_path, monkeypatch, capsys):

@@ -47,9 +47,9 @@ See docs/toolkit.md for a walk-through."""
 
 #: options that name a file the command writes: their folder must exist before the command starts
 OUTPUT_OPTIONS = ("out", "json", "csv", "deck")
-#: the folder of the campaign drivers in a checkout, and its modules that are shared code, not drivers
+#: the folder of the campaign drivers in a checkout (every .py file in it not starting with _ is a driver;
+#: their shared code lives in pfsph.campaign)
 DRIVER_FOLDER = "calibration"
-DRIVER_HELPERS = {"common"}
 
 
 def report_errors(func, *args, **kwargs):
@@ -385,7 +385,7 @@ def _checkout():
 def _cmd_campaign_run(args):
     root = _checkout()
     drivers = sorted(p.stem for p in (root / DRIVER_FOLDER).glob("*.py")
-                     if p.stem not in DRIVER_HELPERS and not p.stem.startswith("_"))
+                     if not p.stem.startswith("_"))
     if args.driver is None:
         print("\n".join(name.replace("_", "-") for name in drivers))
         return 0
@@ -579,7 +579,7 @@ def build_parser():
     q.set_defaults(func=_cmd_campaign_status)
     q = cs.add_parser("run", help=f"run a driver of {DRIVER_FOLDER}/ from the checkout's root with this python",
                       epilog=f"Example: pfsph campaign run contact-angle --only R2-s0.06. Drivers: the .py files of "
-                             f"{DRIVER_FOLDER}/ except {', '.join(sorted(DRIVER_HELPERS))}.py.")
+                             f"{DRIVER_FOLDER}/.")
     q.add_argument("driver", nargs="?", metavar="DRIVER",
                    help="driver name, e.g. contact-angle or contact_angle; without one: list the drivers")
     q.add_argument("args", nargs=argparse.REMAINDER, help="the driver's own arguments (e.g. --list, --only NAME)")
