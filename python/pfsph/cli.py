@@ -286,6 +286,26 @@ def _cmd_surface_tension(args):
                  "units": "model units (h = m = 1)"}, run.table())
 
 
+def _cmd_critical(args):
+    from .analysis.critical import critical_drop
+
+    result = critical_drop(args.prefix, log=args.log, **_given(args, "threshold", "confirm", "sigma"))
+    _emit(args, result.summary())
+
+
+def _cmd_sliding(args):
+    from .analysis.sliding import analyze_run, check_inclination
+
+    check_inclination(args.alpha)
+    if not args.log:
+        print("warning: no --log: frame times are the dump's step numbers, so v, Ca and Re are per step "
+              "(fix pfsph/dt varies dt; give the run's log)", file=sys.stderr)
+    run = analyze_run(args.dumps, args.log, alpha=args.alpha, mu=args.mu, verbose=not args.quiet, **_frames(args),
+                      **_given(args, "g", "sigma", "window", "fraction", "min_travel", "detect", "contact_height",
+                               "film_height"))
+    _emit(args, {"dumps": args.dumps, "logs": args.log, **run.results.summary}, run.table())
+
+
 def _cmd_units(args):
     from .units import PAPER_UNITS, SI_NAMES
 
@@ -395,6 +415,93 @@ def _cmd_campaign_run(args):
                          + ", ".join(d.replace("_", "-") for d in drivers))
     return subprocess.run([sys.executable, str(root / DRIVER_FOLDER / f"{name}.py"), *args.args],
                           cwd=root, check=False).returncode
+
+
+def _workflow_root():
+    """The checkout holding the Snakemake campaigns: workflow/Snakefile and config/config.yaml."""
+    here = Path.cwd().resolve()
+    for folder in (here, *here.parents, Path(__file__).resolve().parents[2]):
+        if (folder / "workflow" / "Snakefile").is_file() and (folder / "config" / "config.yaml").is_file():
+            return folder
+    raise MissingFileError(f"no workflow/Snakefile with config/config.yaml in {here} or above: the campaigns "
+                           "run from a pfsph checkout")
+
+
+def _hours(x):
+    return f"{x:.2f}" if x >= 0.1 else f"{x:.2g}"
+
+
+def _cmd_campaign_estimate(args):
+    from . import workflow
+
+    root = _workflow_root()
+    config = workflow.load_config(Path(args.config) if args.config else root / "config" / "config.yaml")
+    sizes = list(config["sizes"]) if args.size == "all" else [args.size]
+    estimates = [workflow.estimate(config, size) for size in sizes]  # an unknown size stops here
+    measured = workflow.measured_throughput(sorted((root / config["results"]).glob("*.csv")))
+    tp = config["throughput"]
+    print(f"cost model: a step costs N_fluid / {float(tp['fluid']):.3g} + N_wall / {float(tp['wall']):.3g} "
+          f"core-seconds ({tp.get('source', 'config/config.yaml')})")
+    if measured:
+        print(f"finished runs: {measured['median'] / 1e3:.0f} k fluid particle-steps/s per core, median of "
+              f"{measured['runs']} runs in {config['results']}/*.csv (range {measured['min'] / 1e3:.0f}-"
+              f"{measured['max'] / 1e3:.0f} k)")
+    for est in estimates:
+        size = est["size"]
+        for name, c in est["campaigns"].items():
+            line = (f"{size:>7} {name:<9} {c['runs']:4d} runs x {c['steps_per_run']:6d} steps at most: "
+                    f"{_hours(c['core_hours']):>8} core-hours (longest run {_hours(c['max_run_core_hours'])})")
+            if measured:
+                c["core_hours_measured"] = c["fluid_particle_steps"] / measured["median"] / 3600.0
+                line += f"; {_hours(c['core_hours_measured'])} at the finished runs' throughput"
+            print(line)
+        print(f"{size:>7} in all: {_hours(est['core_hours'])} core-hours = {_hours(est['core_hours'] / args.cores)} h "
+              f"on {args.cores} cores")
+    if args.json:
+        Path(args.json).write_text(json.dumps(estimates if args.size == "all" else estimates[0], indent=2) + "\n",
+                                   encoding="utf-8")
+    return 0
+
+
+def _add_inclined_options(p):
+    p.add_argument("--profile", default="local",
+                   help="Snakemake profile: local or slurm (profiles/), or a folder (default local)")
+    p.add_argument("--cores", type=int, help="cores for the local profile (default: the profile's, 2)")
+    p.add_argument("--directory", help="where runs/ and results/ go (default: the checkout)")
+
+
+def _cmd_campaign_inclined(args):
+    import importlib.util
+
+    from . import workflow
+
+    # the options may also come after SIZE, among the snakemake arguments
+    own = argparse.ArgumentParser(add_help=False)
+    _add_inclined_options(own)
+    later, args.snakemake_args = own.parse_known_args(args.snakemake_args)
+    for key, value in vars(later).items():
+        if value != own.get_default(key):
+            setattr(args, key, value)
+    root = _workflow_root()
+    config = workflow.load_config(root / "config" / "config.yaml")
+    workflow.grid(config, args.size)  # an unknown size or a bad grid stops here, before Snakemake starts
+    if importlib.util.find_spec("snakemake") is None:
+        raise MissingFileError("snakemake is not installed: pip install '.[campaign]' (or make install)")
+    profile = Path(args.profile)
+    if not profile.is_dir():
+        profile = root / "profiles" / args.profile
+    if not (profile / "config.yaml").is_file():
+        choices = sorted(p.name for p in (root / "profiles").iterdir() if (p / "config.yaml").is_file())
+        raise UsageError(f"no Snakemake profile {args.profile!r}: choose one of {', '.join(choices)} "
+                         "or give a folder holding a config.yaml")
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(root / "workflow" / "Snakefile"),
+           "--directory", str(Path(args.directory).resolve() if args.directory else root),
+           "--profile", str(profile), "--config", f"size={args.size}"]
+    if args.cores:
+        cmd += ["--cores", str(args.cores)]
+    cmd += args.snakemake_args
+    print("pfsph campaign inclined: " + " ".join(cmd), flush=True)
+    return subprocess.run(cmd, check=False).returncode
 
 
 # ----------------------------------------------------------------------------- parser
@@ -526,6 +633,53 @@ def _add_analysis_parsers(sub):
     ans.choices["kinematics"].add_argument("--log", help="LAMMPS log with Step and Time columns "
                                                          "(needed with fix pfsph/dt)")
 
+    p = ans.add_parser("critical", help="onsets of the advancing and receding contact lines, theta_max, theta_min "
+                                        "and Bo' of a critical-drop run (inputs/critical_drop.lmp, section 4.1)",
+                       epilog="Example: pfsph analyze critical runs/critical --json critical.json. PREFIX is the "
+                              "run's -var prefix: PREFIX.track, PREFIX.onsets, PREFIX.onset_advancing.dump, "
+                              "PREFIX.onset_receding.dump.")
+    p.add_argument("prefix", metavar="PREFIX", help="output prefix of the run (with its folder)")
+    p.add_argument("--log", help="read the deck's SETUP/ONSET lines from this LAMMPS log instead of PREFIX.onsets")
+    p.add_argument("--json", help="write the summary JSON here instead of printing it")
+    _option(p, "--threshold", type=float, feeds="analysis.critical:critical_drop:threshold",
+            help="onset threshold on the front/rear displacement, h (default: the run's -var onset)")
+    _option(p, "--confirm", type=int, feeds="analysis.critical:critical_drop:confirm",
+            help="blocks in a row over the threshold that make an onset (default: the run's -var confirm)")
+    _option(p, "--sigma", type=float, feeds="analysis.critical:critical_drop:sigma",
+            help="surface tension of Bo' (default: the run's, from its parameter set)")
+    p.set_defaults(func=_cmd_critical)
+
+    p = ans.add_parser("sliding", help="velocity plateau, Ca, Bo sin(alpha), Re, footprint shape and trailing film "
+                                       "of a sliding drop (inputs/sliding_drop.lmp, section 4.2)",
+                       epilog="Example: pfsph analyze sliding slide.dump --log log.lammps --alpha 90 --mu 0.1 "
+                              "--json slide.json. After a resume: pfsph analyze sliding slide.dump "
+                              "slide.from12000.dump --log log.lammps --log log.resume ... (joined by step).")
+    p.add_argument("dumps", nargs="+", metavar="DUMP", help="the run's dump(s) (id type x y z ix iy iz ...)")
+    p.add_argument("--log", action="append", metavar="LOG",
+                   help="the run's LAMMPS log, for the frame times (fix pfsph/dt varies dt); repeat after a resume")
+    _option(p, "--alpha", type=float, required=True, feeds="analysis.sliding:SlidingDrop:alpha",
+            help="inclination of the wall, degrees in [0, 90] (the deck's -var alpha)")
+    _option(p, "--mu", type=float, required=True, feeds="analysis.sliding:SlidingDrop:mu",
+            help="viscosity of the run (the deck's -var mu)")
+    for flag, param, text in (("--g", "g", "magnitude of gravity of the run"),
+                              ("--sigma", "sigma", "surface tension of Ca and Bo"),
+                              ("--window", "window", "velocity window, time units (default the span / 8)"),
+                              ("--fraction", "fraction", "plateau band: windowed velocities within this fraction "
+                                                         "of the plateau velocity"),
+                              ("--min-travel", "min_travel", "a front that advances less than this never moves, h"),
+                              ("--contact-height", "contact_height", "contact-line particles lie this close to "
+                                                                     "the wall's top layer, h"),
+                              ("--film-height", "film_height", "fluid columns lower than this are film, h")):
+        _option(p, flag, type=float, feeds=f"analysis.sliding:SlidingDrop:{param}", help=text)
+    _option(p, "--detect", choices=["com", "front"], feeds="analysis.sliding:SlidingDrop:detect",
+            help="find the plateau on the centre of mass or the front (v is the front's)")
+    for flag, text in (("--start", "first frame"), ("--stop", "stop before this frame"), ("--step", "frame stride")):
+        p.add_argument(flag, type=int, help=text)
+    p.add_argument("--json", help="write the summary JSON here instead of printing it")
+    p.add_argument("--csv", help="write one row per frame here")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_sliding)
+
 
 def _add_passthrough(sub, name, help_text, func):
     """A command that hands every argument to the parser of another module (``pfsph NAME --help`` shows it).
@@ -584,6 +738,21 @@ def build_parser():
                    help="driver name, e.g. contact-angle or contact_angle; without one: list the drivers")
     q.add_argument("args", nargs=argparse.REMAINDER, help="the driver's own arguments (e.g. --list, --only NAME)")
     q.set_defaults(func=_cmd_campaign_run)
+    q = cs.add_parser("estimate", help="core-hours of the section-4 campaigns (workflow/) of a size, before running them",
+                      epilog="Example: pfsph campaign estimate --size paper. The grids are config/config.yaml's.")
+    q.add_argument("--size", default="all", help="smoke, laptop, paper or all (default all)")
+    q.add_argument("--cores", type=int, default=2, help="cores to convert core-hours to hours (default 2)")
+    q.add_argument("--config", help="campaign configuration (default config/config.yaml of the checkout)")
+    q.add_argument("--json", help="also write the estimate here")
+    q.set_defaults(func=_cmd_campaign_estimate)
+    q = cs.add_parser("inclined", help="run the section-4 campaigns (critical and sliding drops) with Snakemake",
+                      epilog="Examples: pfsph campaign inclined smoke; pfsph campaign inclined laptop -n (dry run); "
+                             "pfsph campaign inclined paper --profile slurm. Every other argument goes to snakemake "
+                             "(-n, --forcerun RULE, --until RULE, ...). docs/cluster.md, workflow/README.md.")
+    q.add_argument("size", metavar="SIZE", help="the grid of config/config.yaml: smoke, laptop or paper")
+    _add_inclined_options(q)
+    q.add_argument("snakemake_args", nargs=argparse.REMAINDER, metavar="...", help="snakemake arguments")
+    q.set_defaults(func=_cmd_campaign_inclined)
     return parser
 
 

@@ -11,7 +11,9 @@ Modules, one per measurement:
 * :mod:`~pfsph.analysis.kinematics` -- main drop, centre of mass, front/rear, velocity
 * :mod:`~pfsph.analysis.film` -- films left on the wall
 * :mod:`~pfsph.analysis.surface_tension` -- virial pressure (eq. 25) and Young-Laplace sigma
+* :mod:`~pfsph.analysis.sliding` -- sliding drops: velocity plateau, Ca, Bo sin(alpha), Re, footprint, trail
 * :mod:`~pfsph.analysis.dimensionless` -- Bo, Bo', Ca, Re, capillary length, scaling fits
+* :mod:`~pfsph.analysis.critical` -- critical drops (section 4.1): contact-line onsets, theta_max/theta_min, Bo'
 
 and beneath them :mod:`~pfsph.analysis.drop` (main drop, clusters, periodic images, wall level),
 :mod:`~pfsph.analysis.base` (the shared ``DropAnalysis``) and :mod:`~pfsph.analysis.synthetic`
@@ -22,8 +24,8 @@ Submodules are imported on first use so that ``import pfsph.analysis`` is cheap.
 
 import importlib
 
-_SUBMODULES = ("contact_angle", "kinematics", "film", "surface_tension", "dimensionless", "drop", "base",
-               "synthetic")
+_SUBMODULES = ("contact_angle", "kinematics", "film", "surface_tension", "dimensionless", "critical", "sliding",
+               "drop", "base", "synthetic")
 
 
 def __getattr__(name):

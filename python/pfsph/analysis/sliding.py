@@ -1,0 +1,603 @@
+"""Sliding drops on an inclined dry wall: velocity plateau, Ca, Bo sin(alpha), Re, footprint, trail
+(paper section 4.2, eqs. 26, 29-33, Figs. 8-11).
+
+A dump of ``inputs/sliding_drop.lmp`` (stages *tilt* and *slide*; gravity tilted by eq. 23, so
+the wall is horizontal and downhill is +x) is measured frame by frame:
+
+* the **main drop** (:func:`pfsph.analysis.drop.main_drop`: largest cluster, thin film cut
+  away, made whole across the periodic boundary), its centre of mass unwrapped over frames;
+* its **contact line**: the drop particles of the first fluid layer, within ``contact_height``
+  of the wall's top layer (that layer sits 0.25 h above it; the second one starts at 0.4 h);
+  the **front** is the mean x of the ``n_edge`` most downhill of them, the **rear** that of the
+  ``n_edge`` most uphill ones (a mean of a few, so that one particle wetting ahead does not
+  make the front jump), unwrapped through the centre of mass;
+* the **footprint**: the convex hull of the contact-line particles, its length (along x),
+  width (along y), aspect ratio and the widths a quarter length from its rear and front;
+* the **trail**: the fluid mass not in the main drop (film and trailing droplets), and the part
+  of it lying on the wall (within ``max_height``, as :class:`pfsph.analysis.film.FilmAnalysis`).
+
+Then (``_conclude``): the **plateau**, the span where the drop moves at the maximum velocity
+it reaches (:func:`pfsph.analysis.kinematics.velocity_plateau`: windowed Delta x / Delta t, or
+"no plateau" with the reason), and over it the drop velocity **v = Delta x / Delta t of the
+front**, the paper's measure (:func:`~pfsph.analysis.kinematics.fit_velocity`, with its
+uncertainty), beside that of the centre of mass.  The plateau is found on the centre of mass by
+default (``detect="com"``): the contact line advances in jumps of a particle row (~0.3 h;
+R = 1.5 h at alpha = 30 deg: windowed front velocities scatter by +-30 % over 25 time units,
+those of the centre of mass, an average over all drop particles, by +-5 %), and both move at
+one velocity once the drop slides steadily; ``detect="front"`` finds it on the front, which
+needs windows of many row jumps (the paper's runs are 1800 time units long).  At the plateau:
+
+* ``Ca = mu v / sigma`` (eq. 30), ``Bo = rho g V^(2/3) / sigma`` (eq. 26) with ``V = N m / rho``
+  (N all fluid particles, m = 1), ``Bo sin(alpha)`` (eqs. 29, 31), ``Re = rho v V^(1/3) / mu``
+  (eq. 33: the paper's length is ``V^(1/3)``, its viscosity the dynamic one, ``mu_sph``), v in
+  mm/s (:data:`pfsph.units.PAPER_UNITS`);
+* the footprint shape (Fig. 10), from the medians over the plateau's frames: **elongated** if
+  length / width >= ``ELONGATED_ASPECT`` (1.5); else **cornered** if the width a quarter length
+  from the rear is below ``CORNER_RATIO`` (0.7) of the largest width (a round rear gives
+  sqrt(3)/2 = 0.87, 0.85-0.95 for the hull of particle rows, whose ends are flattened; a
+  straight-sided corner that widens to the middle 0.5); else **round**;
+* the trail fraction (Fig. 11): mean over the plateau, at the last frame, and at the first
+  frame (the drop at rest, before it slides: the baseline of the method, the rim cells that
+  the film cut takes from the drop itself).
+
+Times: with ``fix pfsph/dt`` the time step varies; give the times of the dump's frames
+(:func:`log_times` reads them from the run's logs).  A run resumed from a restart writes a second
+dump: :func:`join_dumps` joins the dumps of one run by step.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from ..dumpio import _HEADER, open_dump
+from ..errors import DumpError, LogError, ParameterError
+from ..params import CALIBRATED, PAPER
+from ..units import PAPER_UNITS
+from . import dimensionless
+from . import drop as dropmod
+from .base import DropAnalysis, PerFrame
+from .kinematics import PLATEAU_FRACTION, fit_velocity, velocity_plateau, window_velocity
+
+#: footprint length / width from which a drop is elongated (Fig. 10)
+ELONGATED_ASPECT = 1.5
+#: width a quarter length from the rear / largest width below which the rear is cornered (Fig. 10)
+CORNER_RATIO = 0.7
+#: the shapes :func:`classify_footprint` knows
+SHAPES = ("round", "cornered", "elongated")
+
+
+def check_inclination(alpha):
+    """``alpha`` in degrees as a float, or a ParameterError unless it lies in [0, 90]."""
+    try:
+        a = float(alpha)
+    except (TypeError, ValueError):
+        raise ParameterError(f"inclination alpha must be a number of degrees, got {alpha!r}") from None
+    if not (math.isfinite(a) and 0.0 <= a <= 90.0):
+        raise ParameterError(f"inclination alpha must lie in [0, 90] degrees, got {alpha!r}")
+    return a
+
+
+# ----------------------------------------------------------------------------- footprint
+
+def _chord(hull_xy, x0):
+    """Width in y of a convex polygon (vertices in order) at x = x0 (0 outside it)."""
+    p, q = hull_xy, np.roll(hull_xy, -1, axis=0)
+    ys = []
+    for (x1, y1), (x2, y2) in zip(p, q):
+        if (x1 - x0) * (x2 - x0) <= 0 and x1 != x2:
+            ys.append(y1 + (x0 - x1) * (y2 - y1) / (x2 - x1))
+        elif x1 == x2 == x0:
+            ys += [y1, y2]
+    return float(np.ptp(ys)) if len(ys) >= 2 else 0.0
+
+
+def footprint(points):
+    """Size and shape of a drop's footprint from its contact-line points.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        x, y of the contact-line particles (whole, not split by a periodic boundary), h;
+        the drop runs along +x.
+
+    Returns
+    -------
+    dict
+        ``length`` (extent along x), ``width`` (largest chord along y), ``aspect``
+        (length / width), ``rear_ratio`` and ``front_ratio`` (chord a quarter length from the
+        rear / front over the largest chord), ``area`` (of the hull), lengths in h, of the
+        particle centres; NaN where fewer than 3 points span an area.
+    """
+    xy = np.asarray(points, dtype=float).reshape(-1, 2)
+    nan = dict(length=float("nan"), width=float("nan"), aspect=float("nan"), rear_ratio=float("nan"),
+               front_ratio=float("nan"), area=float("nan"))
+    if len(xy) < 3:
+        return nan
+    try:
+        hull = ConvexHull(xy)
+    except QhullError:
+        return nan
+    poly = xy[hull.vertices]
+    x0, x1 = poly[:, 0].min(), poly[:, 0].max()
+    length = float(x1 - x0)
+    grid = np.linspace(x0, x1, 41)[1:-1]
+    width = max(_chord(poly, x) for x in grid)
+    if not width > 0:
+        return nan
+    return dict(length=length, width=float(width), aspect=length / width,
+                rear_ratio=_chord(poly, x0 + length / 4) / width, front_ratio=_chord(poly, x1 - length / 4) / width,
+                area=float(hull.volume))
+
+
+def classify_footprint(aspect, rear_ratio, elongated=ELONGATED_ASPECT, corner=CORNER_RATIO):
+    """Shape of a footprint (Fig. 10): ``"elongated"``, ``"cornered"`` or ``"round"``; None for NaN input.
+
+    Parameters
+    ----------
+    aspect : float
+        Length / width.
+    rear_ratio : float
+        Width a quarter length from the rear over the largest width.
+    elongated, corner : float, optional
+        Thresholds: elongated if ``aspect >= elongated``; else cornered if ``rear_ratio < corner``.
+    """
+    if not (np.isfinite(aspect) and np.isfinite(rear_ratio)):
+        return None
+    if aspect >= elongated:
+        return "elongated"
+    if rear_ratio < corner:
+        return "cornered"
+    return "round"
+
+
+# ----------------------------------------------------------------------------- dumps and logs of one run
+
+def _frames(path):
+    """Yield ``(step, lines, complete)`` for each frame of a text dump; the last may be cut off."""
+    with open(path, encoding="utf-8", errors="replace") as fh:
+        while True:
+            header = [fh.readline() for _ in range(len(_HEADER))]
+            if not header[0]:
+                return
+            if not header[0].startswith(_HEADER[0]):
+                raise DumpError(f"dump {str(path)!r}: a frame should start with {_HEADER[0]!r} but reads "
+                                f"{header[0].strip()[:60]!r}")
+            if not header[-1] or not header[3].strip().isdigit():
+                yield None, header, False
+                return
+            step, n = int(header[1]), int(header[3])
+            n_cols = len(header[8].split()) - 2
+            atoms = []
+            for _ in range(n):
+                line = fh.readline()
+                if not line.endswith("\n") or len(line.split()) != n_cols:
+                    yield step, header + atoms, False
+                    return
+                atoms.append(line)
+            yield step, header + atoms, True
+
+
+def join_dumps(paths, out):
+    """Join the dumps of one run (killed and resumed from restarts) into one dump, by step.
+
+    Each dump covers the steps from its first frame on; where dumps overlap, the later one (in
+    first-step order) wins, since it was written after the restart the run resumed from.  A cut
+    last frame (a run killed while writing it) is dropped.
+
+    Parameters
+    ----------
+    paths : sequence of str or Path
+        Dumps of one run, in any order.
+    out : str or Path
+        Joined dump to write.
+
+    Returns
+    -------
+    dict
+        ``out``, ``frames`` (written), ``dropped`` (cut frames left out), ``sources``
+        (per dump: path, first step, frames used).
+    """
+    paths = [Path(p) for p in paths]
+    if not paths:
+        raise ParameterError("join_dumps needs at least one dump")
+    firsts = []
+    for p in paths:
+        if not p.is_file():
+            raise DumpError(f"dump file {str(p)!r} does not exist")
+        first = next(iter(_frames(p)), None)
+        if first is None or first[0] is None:
+            raise DumpError(f"dump {str(p)!r} holds no whole frame")
+        firsts.append(first[0])
+    order = sorted(range(len(paths)), key=lambda i: firsts[i])
+    frames = dropped = 0
+    sources = []
+    last_step = -1
+    with open(out, "w", encoding="utf-8") as dest:
+        for rank, i in enumerate(order):
+            until = firsts[order[rank + 1]] if rank + 1 < len(order) else math.inf
+            used = 0
+            for step, lines, complete in _frames(paths[i]):
+                if not complete:
+                    dropped += 1
+                    break
+                if step >= until:
+                    break
+                if step <= last_step:
+                    continue
+                dest.writelines(lines)
+                last_step, used = step, used + 1
+            frames += used
+            sources.append({"path": str(paths[i]), "first_step": firsts[i], "frames": used})
+    return {"out": str(out), "frames": frames, "dropped": dropped, "sources": sources}
+
+
+def _thermo(path):
+    """``(step, time)`` pairs of every thermo line of a log with ``Step`` and ``Time`` columns.
+
+    Read line by line, not with ``lammps.formats.LogFile``, which keeps a run only once its
+    ``Loop time`` line is written: the last run of a killed log would be lost.  A thermo block is
+    the lines after a ``Step ...`` header that hold one number per column; a line cut off by the
+    kill is not one.
+    """
+    from ..dumpio import _existing_file
+
+    path = _existing_file(path, "log file", LogError)
+    pairs, cols, headers = [], None, 0
+    with open(path, encoding="utf-8", errors="replace") as fh:
+        for line in fh:
+            words = line.split()
+            if words[:1] == ["Step"]:
+                headers += 1
+                cols = (words.index("Step"), words.index("Time"), len(words)) if "Time" in words else None
+                continue
+            if cols is None:
+                continue
+            if len(words) != cols[2]:
+                cols = None
+                continue
+            try:
+                pairs.append((int(float(words[cols[0]])), float(words[cols[1]])))
+            except ValueError:
+                cols = None
+    if not pairs:
+        what = "lacks a 'Time' thermo column (use thermo_style custom step time ...)" if headers else \
+            "holds no thermo output"
+        raise LogError(f"log {str(path)!r} {what}")
+    return pairs
+
+
+def log_times(logs, steps):
+    """Times of dump steps from the ``Step`` and ``Time`` thermo columns of one or more logs of one run.
+
+    With ``fix pfsph/dt`` the time step varies, so the dump's step numbers are not times.  The logs
+    of a run resumed from a restart overlap at the steps after the restart; the later log (in
+    the order given) wins.  A log cut off by a kill is read up to its last whole line.
+
+    Parameters
+    ----------
+    logs : str or Path, or a sequence of them
+        LAMMPS logs with ``thermo_style custom step time ...``.
+    steps : array_like
+        Dump step numbers.
+
+    Returns
+    -------
+    numpy.ndarray
+        Times, model units, linearly interpolated between thermo lines.
+
+    Raises
+    ------
+    LogError
+        A log without thermo lines or a Time column, or a dump step outside the logs' steps or in a
+        gap between their thermo lines longer than the longest interval of any one log (a log
+        that does not cover the dump).
+    """
+    if isinstance(logs, (str, Path)):
+        logs = [logs]
+    table, longest = {}, 0
+    for log in logs:
+        pairs = _thermo(log)
+        table.update(pairs)
+        steps_of_log = np.unique([s for s, _ in pairs])
+        if steps_of_log.size > 1:
+            longest = max(longest, int(np.diff(steps_of_log).max()))
+    step = np.array(sorted(table), dtype=float)
+    time = np.array([table[s] for s in sorted(table)])
+    steps = np.asarray(steps, dtype=float)
+    if steps.size and (steps.min() < step.min() or steps.max() > step.max()):
+        raise LogError(f"dump steps {steps.min():g}..{steps.max():g} are outside the logs' "
+                       f"{step.min():g}..{step.max():g}")
+    if steps.size and step.size > 1:
+        k = np.clip(np.searchsorted(step, steps), 1, step.size - 1)
+        gap = step[k] - step[k - 1]
+        if longest and np.any(gap > longest):
+            bad = steps[gap > longest][0]
+            raise LogError(f"dump step {bad:g} lies in a gap of {gap.max():g} steps between the logs' thermo lines "
+                           "(a log of the run is missing?)")
+    return np.interp(steps, step, time)
+
+
+def open_run(dumps, workdir=None):
+    """A Universe of the dump(s) of one sliding run: one dump opened as it is, several joined first.
+
+    Parameters
+    ----------
+    dumps : str or Path, or a sequence of them
+    workdir : str or Path, optional
+        Folder of the joined dump (default: beside the first dump, ``<name>.joined.dump``).
+
+    Returns
+    -------
+    (MDAnalysis.Universe, dict or None)
+        The universe and the :func:`join_dumps` report (None for one dump).
+    """
+    if isinstance(dumps, (str, Path)):
+        dumps = [dumps]
+    dumps = [Path(d) for d in dumps]
+    if len(dumps) == 1:
+        return open_dump(dumps[0]), None
+    folder = Path(workdir) if workdir is not None else dumps[0].parent  # beside the dumps: the run's folder
+    report = join_dumps(dumps, folder / f"{dumps[0].stem}.joined.dump")
+    return open_dump(report["out"]), report
+
+
+# ----------------------------------------------------------------------------- the analysis
+
+class SlidingDrop(DropAnalysis):
+    """Front, plateau velocity, Ca, Bo sin(alpha), Re, footprint shape and trail of a sliding drop.
+
+    Parameters
+    ----------
+    atoms, fluid, wall, verbose
+        Trajectory, fluid, wall (needed: the wall level) and progress bar, as for
+        :class:`~pfsph.analysis.base.DropAnalysis`.
+    alpha : float
+        Inclination of the wall, degrees in [0, 90] (the deck's ``alpha``).
+    mu : float
+        Viscosity mu_sph of the run (the deck's ``mu``).
+    g : float, optional
+        Magnitude of gravity (default the paper's, :data:`pfsph.params.PAPER` ``.g_sliding``).
+    sigma : float, optional
+        Surface tension (default the calibrated set's, :data:`pfsph.params.CALIBRATED` ``.sigma``).
+    density : float, optional
+        Mass density rho = number density (m = 1), 1/h^3.
+    times : array_like, optional
+        Time of each analyzed frame (:func:`log_times`); they replace ``self.times`` at the end.
+        Default: ``ts.time``, which for a dump is the step number.
+    window : float, optional
+        Velocity window, time units (default an eighth of the analyzed span).
+    fraction, min_duration, min_travel : float, optional
+        Plateau criteria of :func:`~pfsph.analysis.kinematics.velocity_plateau`.
+    detect : {"com", "front"}, optional
+        Trajectory the plateau is found on (v is the front's either way).
+    contact_height : float, optional
+        Contact-line particles lie within this height of the wall's top layer, h.
+    n_edge : int, optional
+        Front and rear are means over this many contact-line particles.
+    cluster_cutoff : float, optional
+        Linking distance of the drop cluster, h.
+    film_height : float, optional
+        Fluid columns lower than this are film, not drop, h (0.6: two fluid layers; 1.0 would cut
+        2-5 % of a resting R = 1.5 h drop's own rim).
+    cell : float, optional
+        Cell of the column heights of the film cut, h.  Which rim particles the cut takes depends on
+        where the rim lies in the cell grid, so the front of a rigidly translated drop moves by its
+        step +- 0.1 h from frame to frame; smaller cells take more of the rim (0.5 h: 2.4 % of a
+        resting cap instead of 0.9 %), not less.
+    max_height : float, optional
+        Trail fluid within this height of the wall is film (:class:`~pfsph.analysis.film.FilmAnalysis`), h.
+
+    Attributes
+    ----------
+    results.com : numpy.ndarray, shape (n_frames, 3)
+        Centre of mass of the main drop, x and y unwrapped, h.
+    results.front, results.rear : numpy.ndarray
+        Unwrapped x of the contact line's front and rear, h.
+    results.velocity_front, results.velocity_com : numpy.ndarray
+        Windowed velocities of the front and the centre of mass along x, h per time unit.
+    results.n_drop, results.n_contact : numpy.ndarray of int
+        Particles in the main drop and on its contact line.
+    results.trail_fraction, results.film_fraction : numpy.ndarray
+        Fluid mass not in the main drop, and the part of it on the wall, over all fluid.
+    results.length, results.width, results.aspect, results.rear_ratio, results.front_ratio : numpy.ndarray
+        Footprint (:func:`footprint`); ``results.area`` its hull's area, h^2.
+    results.plateau : Plateau
+        The velocity plateau (of the ``detect`` trajectory) or why there is none.
+    results.v_front, results.v_front_err, results.v_com, results.v_com_err : float
+        Delta x / Delta t of the front (the drop velocity v) and of the centre of mass over the
+        plateau, with uncertainties, h per time unit (NaN without a plateau).
+    results.summary : dict
+        The numbers of a run (see :meth:`summary_dict`), JSON-ready.
+    """
+
+    PER_FRAME = (PerFrame("com", float, ("com_x", "com_y", "com_z")), PerFrame("front"), PerFrame("rear"),
+                 PerFrame("velocity_front"), PerFrame("velocity_com"), PerFrame("n_drop", int),
+                 PerFrame("n_contact", int),
+                 PerFrame("trail_fraction"), PerFrame("film_fraction"), PerFrame("length"), PerFrame("width"),
+                 PerFrame("aspect"), PerFrame("rear_ratio"), PerFrame("front_ratio"), PerFrame("area"))
+
+    def __init__(self, atoms, fluid=dropmod.FLUID_SELECTION, wall=dropmod.WALL_SELECTION, *, alpha, mu,
+                 g=PAPER.g_sliding, sigma=CALIBRATED.sigma, density=CALIBRATED.number_density, times=None,
+                 window=None, fraction=PLATEAU_FRACTION, min_duration=None, min_travel=1.0, detect="com",
+                 contact_height=0.35,
+                 n_edge=5, cluster_cutoff=0.6, film_height=0.6, cell=1.0, max_height=1.5, verbose=False):
+        super().__init__(atoms, fluid, wall, wall_required=True, verbose=verbose)
+        self.alpha = check_inclination(alpha)
+        for name, value in (("mu", mu), ("g", g), ("sigma", sigma), ("density", density),
+                            ("contact_height", contact_height), ("film_height", film_height),
+                            ("max_height", max_height), ("cluster_cutoff", cluster_cutoff), ("cell", cell)):
+            if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0):
+                raise ParameterError(f"{name} must be a positive number, got {value!r}")
+        if window is not None and not window > 0:
+            raise ParameterError(f"velocity window must be positive, got {window!r}")
+        if detect not in ("com", "front"):
+            raise ParameterError(f"detect must be 'com' or 'front', got {detect!r}")
+        self._detect = detect
+        if int(n_edge) < 1:
+            raise ParameterError(f"n_edge must be >= 1, got {n_edge!r}")
+        self.mu, self.g, self.sigma, self.density = float(mu), float(g), float(sigma), float(density)
+        self._times = None if times is None else np.asarray(times, dtype=float)
+        self._window, self._fraction, self._min_duration, self._min_travel = window, fraction, min_duration, min_travel
+        self._contact, self._n_edge, self._cutoff = float(contact_height), int(n_edge), float(cluster_cutoff)
+        self._film, self._maxh, self._cell = float(film_height), float(max_height), float(cell)
+
+    def _prepare(self):
+        super()._prepare()
+        if self._times is not None and self._times.size != self.n_frames:
+            raise ParameterError(f"{self._times.size} times given for {self.n_frames} analyzed frames")
+        self._ahead = np.full(self.n_frames, np.nan)
+        self._behind = np.full(self.n_frames, np.nan)
+
+    def _single_frame(self):
+        lengths = self._ts.dimensions[:3].astype(float)
+        if self._frame_index == 0:
+            self._lengths = lengths
+        fluid = self.fluid.positions.astype(float)
+        drop = dropmod.main_drop(fluid, lengths, wall=self.wall, cutoff=self._cutoff, film_height=self._film,
+                                 cell=self._cell)
+        pos, com = drop.positions, drop.com
+        contact = pos[pos[:, 2] - drop.wall_top <= self._contact]
+        values = {"com": com, "n_drop": drop.n_particles, "n_contact": len(contact)}
+        rest = ~drop.mask
+        values["trail_fraction"] = rest.sum() / len(fluid)
+        values["film_fraction"] = (rest & (fluid[:, 2] - drop.wall_top <= self._maxh)).sum() / len(fluid)
+        if len(contact):
+            along = np.sort(contact[:, 0] - com[0])
+            k = min(self._n_edge, along.size)
+            self._ahead[self._frame_index] = along[-k:].mean()
+            self._behind[self._frame_index] = along[:k].mean()
+            values.update(footprint(contact[:, :2]))
+        self._store(values)
+
+    def _conclude(self):
+        if self._times is not None:
+            self.times = self._times.copy()
+        r, t = self.results, self.times
+        for k in range(2):
+            r.com[:, k] = np.unwrap(r.com[:, k], period=self._lengths[k])
+        r.front = r.com[:, 0] + self._ahead
+        r.rear = r.com[:, 0] + self._behind
+        span = float(np.ptp(t)) if t.size > 1 else 0.0
+        r.window = float(self._window) if self._window is not None else span / 8.0
+        ok = np.isfinite(r.front)
+        if t.size < 3 or ok.sum() < 3 or not r.window > 0:
+            raise ParameterError(f"a sliding drop needs at least 3 frames with a contact line over a time span; "
+                                 f"got {int(ok.sum())} of {t.size} frames over {span:g} time units")
+        if np.any(np.diff(t) <= 0):
+            raise ParameterError("frame times must increase strictly; give the times from the log "
+                                 "(log_times), not a constant")
+        r.velocity_front[ok] = window_velocity(t[ok], r.front[ok], r.window)
+        r.velocity_com[ok] = window_velocity(t[ok], r.com[ok, 0], r.window)
+        track = r.com[ok, 0] if self._detect == "com" else r.front[ok]
+        r.plateau = velocity_plateau(t[ok], track, r.window, fraction=self._fraction,
+                                     min_duration=self._min_duration, min_travel=self._min_travel)
+        # plateau frames as indices into all frames
+        frames_ok = np.flatnonzero(ok)
+        self._plateau_frames = frames_ok[r.plateau.start:r.plateau.stop] if r.plateau.found else np.array([], int)
+        idx = self._plateau_frames
+        r.v_front = r.v_front_err = r.v_com = r.v_com_err = float("nan")
+        if r.plateau.found:
+            r.v_front, r.v_front_err = fit_velocity(t[idx], r.front[idx])
+            r.v_com, r.v_com_err = fit_velocity(t[idx], r.com[idx, 0])
+        r.summary = self.summary_dict()
+
+    # ------------------------------------------------------------------------- numbers of the run
+
+    def summary_dict(self):
+        """The numbers of the run, JSON-ready.
+
+        Returns
+        -------
+        dict
+            ``plateau`` (found, reason, detail, velocity, velocity_err, v_max, t_start, t_end, ...,
+            of the ``detect`` trajectory), ``v``, ``v_err`` (front, h per time unit; None without a
+            plateau), ``v_com``, ``v_com_err`` (centre of mass, same span), ``v_mm_s``, ``v_mm_s_err``,
+            ``ca``, ``ca_err`` (eq. 30), ``bo`` (eq. 26), ``bo_sin_alpha``, ``re``, ``re_err``
+            (eq. 33), ``volume`` (h^3), ``n_fluid``, ``shape`` (at the plateau, None without one),
+            ``shape_last``, ``footprint`` (medians over the plateau: length, width, aspect,
+            rear_ratio, front_ratio, area), ``footprint_last``, ``trail_fraction`` (mean over the
+            plateau), ``trail_fraction_last``, ``trail_fraction_start``, ``film_fraction``
+            (likewise, on the wall only), ``film_fraction_last``, ``window``, ``alpha``, ``mu``,
+            ``g``, ``sigma``, ``density``, ``thresholds``, ``units``.
+        """
+        r = self.results
+        n_fluid = int(self.fluid.n_atoms)
+        volume = n_fluid / self.density
+        bo = dimensionless.bond_number(self.density, self.g, volume, self.sigma)
+        bo_sin = bo * math.sin(math.radians(self.alpha))
+        p = r.plateau
+        idx = self._plateau_frames
+        out = {"alpha": self.alpha, "mu": self.mu, "g": self.g, "sigma": self.sigma, "density": self.density,
+               "n_fluid": n_fluid, "volume": volume, "bo": bo, "bo_sin_alpha": bo_sin, "window": r.window,
+               "frames": int(self.n_frames), "t_first": float(self.times[0]), "t_last": float(self.times[-1]),
+               "plateau": p.as_dict(),
+               "thresholds": {"elongated_aspect": ELONGATED_ASPECT, "corner_ratio": CORNER_RATIO,
+                              "plateau_fraction": p.fraction, "min_duration": p.min_duration,
+                              "min_travel": p.min_travel, "contact_height": self._contact,
+                              "film_height": self._film},
+               "units": "model units (h = m = 1, time of the log); v_mm_s in mm/s (pfsph.units.PAPER_UNITS)"}
+        shape_keys = ("length", "width", "aspect", "rear_ratio", "front_ratio", "area")
+        last = {k: float(r[k][-1]) for k in shape_keys}
+        out["footprint_last"] = last
+        out["shape_last"] = classify_footprint(last["aspect"], last["rear_ratio"])
+        out["trail_fraction_start"] = float(r.trail_fraction[0])
+        out["trail_fraction_last"] = float(r.trail_fraction[-1])
+        out["film_fraction_last"] = float(r.film_fraction[-1])
+        out["detect"] = self._detect
+        if not p.found:
+            out.update(v=None, v_err=None, v_com=None, v_com_err=None, v_mm_s=None, v_mm_s_err=None, ca=None,
+                       ca_err=None, re=None, re_err=None,
+                       shape=None, footprint=None, trail_fraction=None, film_fraction=None)
+            return out
+        v, dv = r.v_front, r.v_front_err
+        mm_s = PAPER_UNITS.to_si(1.0, "velocity") * 1e3
+        re = dimensionless.reynolds_number(self.density, v, volume, self.mu)
+        fp = {k: float(np.nanmedian(r[k][idx])) for k in shape_keys}
+        out.update(v=v, v_err=dv, v_com=r.v_com, v_com_err=r.v_com_err, v_mm_s=v * mm_s, v_mm_s_err=dv * mm_s,
+                   ca=dimensionless.capillary_number(self.mu, v, self.sigma),
+                   ca_err=dimensionless.capillary_number(self.mu, dv, self.sigma),
+                   re=re, re_err=abs(re) * dv / abs(v) if v else float("nan"),
+                   footprint=fp, shape=classify_footprint(fp["aspect"], fp["rear_ratio"]),
+                   trail_fraction=float(np.mean(r.trail_fraction[idx])),
+                   film_fraction=float(np.mean(r.film_fraction[idx])))
+        return out
+
+
+def analyze_run(dumps, logs=None, *, alpha, mu, start=None, stop=None, step=None, verbose=False, **kwargs):
+    """Measure a sliding run from its dump(s) and log(s): the one call behind ``pfsph analyze sliding``.
+
+    Parameters
+    ----------
+    dumps : str or Path, or a sequence of them
+        The run's dump(s) (several after a resume: joined by :func:`join_dumps`).
+    logs : str or Path, or a sequence of them, optional
+        The run's log(s), for the frame times (:func:`log_times`).  Without one the times are the
+        dump's step numbers, so velocities are per step: give the logs for Ca and Re.
+    alpha, mu : float
+        Inclination (degrees) and viscosity of the run.
+    start, stop, step : int, optional
+        Frames to analyze.
+    **kwargs
+        Further parameters of :class:`SlidingDrop` (g, sigma, window, fraction, ...).
+
+    Returns
+    -------
+    SlidingDrop
+        After ``run()``; ``results.summary`` holds the numbers, plus ``joined`` (the
+        :func:`join_dumps` report or None) and ``time_source``.
+    """
+    check_inclination(alpha)
+    u, joined = open_run(dumps)
+    times = None
+    if logs:
+        steps = [ts.data["step"] for ts in u.trajectory[slice(start, stop, step)]]
+        times = log_times(logs, steps)
+    run = SlidingDrop(u, alpha=alpha, mu=mu, times=times, verbose=verbose, **kwargs).run(start=start, stop=stop,
+                                                                                         step=step)
+    run.results.summary["joined"] = joined
+    run.results.summary["time_source"] = "log" if logs else "dump steps (no log: velocities per step)"
+    return run
