@@ -1,0 +1,331 @@
+"""The Snakemake campaigns of section 4 (workflow/, config/config.yaml, profiles/).
+
+* the dry-run grid of each size has the expected jobs; an unknown size or a bad grid is an error;
+* the smoke campaign runs locally: one CSV row per run, with its cost, and the figures;
+* a campaign killed mid-way (SIGTERM, SIGKILL) and started again gives the same tables and repeats no
+  finished run: from Snakemake's own records (its metadata and its log of the resumed invocation);
+* the Slurm profile runs the smoke campaign on a real single-node Slurm (cluster/slurm-local.sh);
+  skipped only where slurmctld cannot start, with the reason, and never where PFSPH_REQUIRE_SLURM=1 (CI).
+
+Every campaign runs in a temporary folder (snakemake --directory), never in the checkout's results/.
+"""
+
+from __future__ import annotations
+
+import base64
+import copy
+import csv
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import pytest
+
+from pfsph import workflow as wf
+from pfsph.errors import ParameterError
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEFILE = ROOT / "workflow" / "Snakefile"
+CONFIG = wf.load_config(ROOT / "config" / "config.yaml")
+#: columns that differ between two runs of the same campaign: the cost, where it ran, and how it got
+#: there (a resumed run has two dumps and two logs, joined by the analysis)
+COST_COLUMNS = {"wall_s", "lammps_wall_s", "core_hours", "particle_steps_per_core_s", "host", "slurm_job_id",
+                "attempts", "resumed_from_step", "steps_run", "log", "dumps", "logs"}
+
+
+def provenance(key):
+    return key in COST_COLUMNS or key.startswith("joined")
+
+
+def snakemake(workdir, *args, profile="local", size="smoke", timeout=300, **popen):
+    """snakemake on the campaign workflow, runs and results in ``workdir``."""
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(workdir),
+           "--profile", str(ROOT / "profiles" / profile), "--config", f"size={size}", *args]
+    if popen:
+        return subprocess.Popen(cmd, stdout=popen.pop("stdout"), stderr=subprocess.STDOUT, text=True, **popen)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, check=False)
+
+
+def expected_jobs(size):
+    """Jobs of a size's campaign, counted from config/config.yaml independently of the workflow."""
+    sc = CONFIG["sizes"][size]
+    c, s = sc["critical"], sc["sliding"]
+    n_crit = len(c["radius"]) * len(c["theta0"])
+    n_slide = len(s["radius"]) * len(s["theta0"]) * len(s["alpha"]) * len(s["mu"])
+    return {"scene": len(c["radius"]) + len(s["radius"]), "run_critical": n_crit, "analyze_critical": n_crit,
+            "run_sliding": n_slide, "analyze_sliding": n_slide, "table": 2, "figure": 2,
+            "figure_throughput": 1, "all": 1}
+
+
+def job_stats(output):
+    """The 'Job stats' table of a Snakemake run: {rule: count}."""
+    stats = {}
+    block = output.split("Job stats:", 1)[1]
+    for line in block.splitlines()[3:]:
+        parts = line.split()
+        if len(parts) != 2 or not parts[1].isdigit():
+            break
+        stats[parts[0]] = int(parts[1])
+    return stats
+
+
+def read_table(path):
+    with open(path, newline="", encoding="utf-8") as fh:
+        return {row["name"]: row for row in csv.DictReader(fh)}
+
+
+def run_records(workdir, size="smoke"):
+    return sorted((Path(workdir) / CONFIG["runs"] / size).glob("*/*/run.json"))
+
+
+def metadata(workdir, output):
+    """Snakemake's record of an output file (.snakemake/metadata), or None."""
+    name = base64.urlsafe_b64encode(str(output).encode()).decode()
+    path = Path(workdir) / ".snakemake" / "metadata" / name
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def recorded(workdir, output):
+    """Whether Snakemake recorded the job of ``output`` as finished: metadata written, no incomplete mark."""
+    name = base64.urlsafe_b64encode(str(output).encode()).decode()
+    return metadata(workdir, output) is not None and not (Path(workdir) / ".snakemake" / "incomplete" / name).exists()
+
+
+def jobs_in_log(log_text):
+    """Outputs of the jobs that one Snakemake invocation started, from its log (.snakemake/log/*.log)."""
+    return {o.strip() for line in re.findall(r"^\s+output: (.+)$", log_text, flags=re.M) for o in line.split(",")}
+
+
+def same_tables(a, b, tolerance):
+    """Two results tables with the same rows and the same values, cost columns aside; numbers to
+    ``tolerance`` (relative, or absolute near 0)."""
+    assert set(a) == set(b)
+    for name in a:
+        for key in (k for k in a[name] if not provenance(k)):
+            x, y = a[name].get(key, ""), b[name].get(key, "")
+            try:
+                fx, fy = float(x), float(y)
+            except ValueError:
+                assert x == y, (name, key, x, y)
+                continue
+            if math.isnan(fx) and math.isnan(fy):
+                continue
+            assert math.isclose(fx, fy, rel_tol=tolerance, abs_tol=tolerance), (name, key, x, y)
+
+
+# ----------------------------------------------------------------------------- grid
+
+
+@pytest.mark.parametrize("size", ["smoke", "laptop", "paper"])
+def test_dry_run_has_the_grid(tmp_path, size):
+    res = snakemake(tmp_path, "--dry-run", "--quiet", "rules", size=size)
+    assert res.returncode == 0, res.stdout + res.stderr
+    stats = job_stats(res.stdout + res.stderr)
+    expected = expected_jobs(size)
+    expected["total"] = sum(expected.values())
+    assert stats == expected
+    if size == "paper":  # section 4.2: 81 Bo sin(alpha) per theta0 (9 radii x 9 inclinations), 3 viscosities
+        assert stats["run_sliding"] == 81 * 3 * 3
+
+
+def test_unknown_size_is_an_error(tmp_path):
+    res = snakemake(tmp_path, "--dry-run", size="huge")
+    assert res.returncode != 0
+    assert "unknown campaign size 'huge'" in res.stdout + res.stderr
+    cli = subprocess.run([sys.executable, "-m", "pfsph.cli", "campaign", "inclined", "huge", "-n"],
+                         capture_output=True, text=True, cwd=ROOT, check=False)
+    assert cli.returncode == 2 and cli.stderr.startswith("error: unknown campaign size 'huge'"), cli.stderr
+
+
+@pytest.mark.parametrize("campaign, key, value, message", [
+    ("sliding", "alpha", [-10], "alpha must be > 0"),
+    ("sliding", "alpha", [95], "alpha must be <= 90"),
+    ("critical", "theta0", [40], "no calibrated s_sf for theta0 = 40"),
+    ("sliding", "mu", [0], "mu must be > 0"),
+    ("critical", "radius", [-1], "radius must be > 0"),
+])
+def test_bad_grid_is_an_error(campaign, key, value, message):
+    config = copy.deepcopy(CONFIG)
+    config["sizes"]["smoke"][campaign][key] = value
+    with pytest.raises(ParameterError, match=message):
+        wf.grid(config, "smoke")
+
+
+def test_theta0_maps_to_the_calibrated_s_sf():
+    runs = wf.grid(CONFIG, "paper", "sliding")
+    assert {(r.theta0, r.s_sf) for r in runs} == {(60.0, 0.06), (80.0, 0.035), (110.0, 0.01)}
+    assert runs[0].key == "R1.77_ssf0.06_a10_mu0.01"
+
+
+def test_estimate_states_core_hours():
+    est = wf.estimate(CONFIG, "paper")
+    assert est["campaigns"]["sliding"]["runs"] == 729
+    assert est["core_hours"] > est["campaigns"]["sliding"]["core_hours"] > 100
+    laptop = wf.estimate(CONFIG, "laptop")
+    assert laptop["core_hours"] <= 4.0  # 2 h on 2 cores
+    cli = subprocess.run([sys.executable, "-m", "pfsph.cli", "campaign", "estimate", "--size", "paper"],
+                         capture_output=True, text=True, cwd=ROOT, check=False)
+    assert cli.returncode == 0, cli.stderr
+    assert re.search(r"paper in all: [0-9.]+ core-hours", cli.stdout)
+
+
+# ----------------------------------------------------------------------------- running
+
+
+@pytest.fixture(scope="module")
+def smoke_local(tmp_path_factory):
+    """The smoke campaign, uninterrupted, on the local profile."""
+    workdir = tmp_path_factory.mktemp("smoke-local")
+    t0 = time.perf_counter()
+    res = snakemake(workdir)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    return workdir, time.perf_counter() - t0
+
+
+def check_smoke_results(workdir):
+    results = Path(workdir) / CONFIG["results"]
+    for campaign in wf.CAMPAIGNS:
+        table = read_table(results / f"{campaign}_smoke.csv")
+        assert set(table) == {r.name for r in wf.grid(CONFIG, "smoke", campaign)}
+        for row in table.values():
+            for cost in ("particles", "steps", "wall_s", "cores"):
+                assert float(row[cost]) > 0, (row["name"], cost)
+        assert (results / "figures" / f"{campaign}_smoke.png").stat().st_size > 0
+    assert (results / "figures" / "throughput_smoke.png").stat().st_size > 0
+
+
+def test_smoke_campaign_runs_locally(smoke_local):
+    workdir, seconds = smoke_local
+    check_smoke_results(workdir)
+    assert seconds < 120
+    log = next(p for p in run_records(workdir) if "sliding" in str(p)).parent / "run.log"
+    assert "progress: step" in log.read_text()  # each run's progress in its log
+    again = snakemake(workdir)  # finished: nothing to do
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL], ids=["SIGTERM", "SIGKILL"])
+def test_killed_campaign_resumes_without_repeating_runs(tmp_path, smoke_local, sig):
+    """The whole campaign is killed (its process group: Snakemake, the job scripts, LAMMPS) once one run
+    has finished and another has written a restart file; SIGTERM as a scheduler or `timeout` sends it,
+    SIGKILL as a crash.  (SIGTERM to Snakemake alone makes it finish its running jobs and stop.)"""
+    runs_dir = tmp_path / CONFIG["runs"] / "smoke"
+    glob = {c: CONFIG["campaigns"][c]["restart_glob"] for c in wf.CAMPAIGNS}
+
+    def state():
+        done = [p for p in run_records(tmp_path) if recorded(tmp_path, p.relative_to(tmp_path))]
+        restarted = [d for d in runs_dir.glob("*/R*")
+                     if not (d / "run.json").exists() and any(d.glob(glob[d.parent.name]))]
+        return done, restarted
+
+    with open(tmp_path / "first.out", "w") as out:
+        proc = snakemake(tmp_path, stdout=out, start_new_session=True)
+        deadline = time.time() + 120
+        while proc.poll() is None and time.time() < deadline:
+            if all(state()):
+                # not at the very moment Snakemake records a finished run: Snakemake 9.27.1's SIGTERM
+                # handler takes the scheduler's non-reentrant lock and deadlocks if the signal comes while
+                # the scheduler holds it; so the state must still hold a moment later
+                time.sleep(0.3)
+                if all(state()):
+                    break
+            time.sleep(0.05)
+        assert proc.poll() is None, "the campaign ended before it could be killed mid-way"
+        os.killpg(proc.pid, sig)
+        try:
+            proc.wait(timeout=15)
+        except subprocess.TimeoutExpired:  # that deadlock: a scheduler sends SIGKILL after its grace period
+            warnings.warn("Snakemake did not exit within 15 s of SIGTERM (its lock deadlock); SIGKILL sent")
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=30)
+    time.sleep(0.5)
+    # no job of the killed campaign runs on (their command lines name the campaign's folder)
+    survivors = subprocess.run(["pgrep", "-af", str(tmp_path)], capture_output=True, text=True).stdout.splitlines()
+    assert not survivors, f"processes of the killed campaign still run: {survivors}"
+    done, with_restart = state()  # what had finished, and what had a restart file, when it died
+    assert done and with_restart
+    before = {p: (p.stat().st_mtime_ns, metadata(tmp_path, p.relative_to(tmp_path))) for p in done}
+
+    if any((tmp_path / ".snakemake" / "locks").glob("*")):  # a crashed Snakemake leaves its lock behind
+        subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE), "--directory",
+                        str(tmp_path), "--unlock", "--config", "size=smoke"], capture_output=True, check=True)
+    logs_before = set((tmp_path / ".snakemake" / "log").glob("*.log"))
+    res = snakemake(tmp_path)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    check_smoke_results(tmp_path)
+
+    # Snakemake's records: the resumed invocation ran none of the finished runs ...
+    (resumed_log,) = set((tmp_path / ".snakemake" / "log").glob("*.log")) - logs_before
+    ran = jobs_in_log(resumed_log.read_text())
+    for path in before:
+        assert str(path.relative_to(tmp_path)) not in ran
+    assert any(o.endswith("run.json") for o in ran), "the unfinished runs must run again"
+    # ... and left their outputs and their metadata as they were
+    for path, (mtime, meta) in before.items():
+        assert path.stat().st_mtime_ns == mtime
+        assert metadata(tmp_path, path.relative_to(tmp_path)) == meta
+    # a killed run that had written a restart file went on from it, not from the start
+    for d in with_restart:
+        record = json.loads((d / "run.json").read_text())
+        assert record["resumed_from_step"], f"{d.name} started again from scratch: {record}"
+
+    # the same tables as the uninterrupted campaign; a run resumed from a restart file is not bitwise
+    # the same (the neighbour lists are rebuilt), so its measurements agree to a tolerance
+    reference, _ = smoke_local
+    for campaign in wf.CAMPAIGNS:
+        a = read_table(Path(reference) / CONFIG["results"] / f"{campaign}_smoke.csv")
+        b = read_table(tmp_path / CONFIG["results"] / f"{campaign}_smoke.csv")
+        resumed = {n for n, row in b.items() if row.get("resumed_from_step")}
+        same_tables({n: a[n] for n in a if n not in resumed}, {n: b[n] for n in b if n not in resumed}, 1e-9)
+        same_tables({n: a[n] for n in resumed}, {n: b[n] for n in resumed}, 0.05)
+
+
+# ----------------------------------------------------------------------------- Slurm
+
+
+@pytest.fixture(scope="module")
+def local_slurm():
+    """A single-node Slurm on localhost (cluster/slurm-local.sh), or a skip with the reason; in CI
+    (PFSPH_REQUIRE_SLURM=1) a failure instead of a skip."""
+    required = os.environ.get("PFSPH_REQUIRE_SLURM") == "1"
+
+    def unavailable(reason):
+        if required:
+            pytest.fail(f"PFSPH_REQUIRE_SLURM=1 but Slurm is unavailable: {reason}")
+        pytest.skip(f"no local Slurm: {reason}")
+
+    if os.geteuid() != 0:
+        unavailable("cluster/slurm-local.sh starts munged, slurmctld and slurmd as root, and this is not root")
+    if not shutil.which("slurmctld") and not shutil.which("apt-get"):
+        unavailable("slurmctld is not installed (Debian: apt-get install slurm-wlm munge)")
+    script = str(ROOT / "cluster" / "slurm-local.sh")
+    was_up = shutil.which("sinfo") and subprocess.run(["sinfo", "-h"], capture_output=True).returncode == 0
+    res = subprocess.run([script, "start"], capture_output=True, text=True, timeout=300, check=False)
+    if res.returncode != 0:
+        unavailable(f"slurmctld did not start: {res.stderr.strip() or res.stdout.strip()}")
+    print(res.stdout.strip())
+    yield
+    if not was_up:  # leave the machine as it was
+        subprocess.run([script, "stop"], capture_output=True, timeout=60, check=False)
+
+
+def test_slurm_profile_runs_the_smoke_campaign(tmp_path, local_slurm, smoke_local):
+    res = snakemake(tmp_path, "--slurm-init-seconds-before-status-checks", "1",
+                    "--seconds-between-status-checks", "2", profile="slurm", timeout=240)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    check_smoke_results(tmp_path)
+    # every run was a Slurm job
+    for record in run_records(tmp_path):
+        assert json.loads(record.read_text())["slurm_job_id"], record
+    reference, _ = smoke_local
+    for campaign in wf.CAMPAIGNS:
+        same_tables(read_table(Path(reference) / CONFIG["results"] / f"{campaign}_smoke.csv"),
+                    read_table(tmp_path / CONFIG["results"] / f"{campaign}_smoke.csv"), 1e-9)

@@ -1,0 +1,47 @@
+# Section 4.2: sliding drops.  The drop equilibrates on the wall at its inclination, gravity is ramped
+# up, and the front is tracked until its velocity reaches a plateau: Ca = mu v / sigma against Bo sin(alpha).
+
+SLIDING = f"{RUNS}/{{size}}/sliding/R{{R}}_ssf{{s_sf}}_a{{alpha}}_mu{{mu}}"
+
+
+rule run_sliding:
+    """One sliding drop: inputs/sliding_drop.lmp in its run folder, resumed from its last restart file."""
+    input:
+        data=f"{RUNS}/{{size}}/sliding/scenes/R{{R}}.data",
+        deck=ROOT / "inputs" / campaign_config("sliding")["deck"],
+    output:
+        json=f"{SLIDING}/run.json",
+    log:
+        f"{SLIDING}/run.log",
+    params:
+        workdir=lambda w: run_dir(w, "sliding"),
+        args=lambda w: deck_args(w, "sliding"),
+    threads: lambda w: size_campaign(w.size, "sliding").get("ranks", 1)
+    resources:
+        mem_mb=run_resources("sliding", "mem_mb"),
+        runtime=run_resources("sliding", "runtime"),
+    shell:
+        "{PY} {SCRIPTS}/run_deck.py --deck {input.deck} --params {PARAMS} --data {input.data} "
+        "--workdir {params.workdir} --json {output.json} {params.args} > {log} 2>&1"
+
+
+rule analyze_sliding:
+    """Front velocity at its plateau, Ca (eq. 30), Bo (eq. 26), Re, footprint shape, trailing film."""
+    input:
+        run=f"{SLIDING}/run.json",
+    output:
+        json=f"{SLIDING}/analysis.json",
+    log:
+        f"{SLIDING}/analysis.log",
+    params:
+        dir=lambda w: run_dir(w, "sliding"),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    shell:
+        # every attempt's dump and log: sliding.dump + sliding.from<step>.dump, log.lammps + log.from<step>.lammps
+        "shopt -s nullglob; logs=(); for f in {params.dir}/log.lammps {params.dir}/log.from*.lammps; "
+        "do logs+=(--log $f); done; "
+        "{PFSPH} analyze sliding {params.dir}/sliding.dump {params.dir}/sliding.from*.dump \"${{logs[@]}}\" "
+        "--alpha {wildcards.alpha} --mu {wildcards.mu} --quiet --json {output.json} > {log} 2>&1"
