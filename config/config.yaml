@@ -74,9 +74,16 @@ sizes:
       vars: {s_sf: "{s_sf}", alpha: "{alpha}", mu: "{mu}", eq: 100, land: 300, settle: 100, hold: 100,
              tilt: 100, steps: 600, restart_every: 200, every: 20}
 
-  laptop:                        # <= 2 h on 2 cores: pfsph campaign estimate --size laptop
-    critical:                    # Fig. 7: Bo' spans 0.5-5 with two radii, each theta0
-      radius: [2, 3]
+  laptop:                        # <= 2 h on 2 cores (measured: results/inclined/*_laptop.csv, core_hours)
+    # Why this grid: a run costs ~ R^3 (particles) and a sliding drop needs a viscous time rho R^2 / mu to
+    # reach its plateau, so a laptop affords R = 2-3 h only.  At the paper's g such drops have Bo' < 0.5
+    # and Bo < 0.2: they stick until the wall is nearly vertical (R = 2 h, theta0 = 80 deg: advancing
+    # onset at 89 deg) and slide too slowly to show the trend.  The laptop grid therefore runs at three
+    # times the paper's g (both campaigns) and spans the dimensionless groups of the figures, Bo'
+    # (eq. 27, Fig. 7) and Bo sin(alpha) (eq. 26, Fig. 9), through R, alpha and theta0; these groups are
+    # what eqs. 28 and 31 relate.  One viscosity (0.1, the paper's largest: the shortest viscous time).
+    critical:                    # Fig. 7: 3 radii x 3 theta0, g = 3 x 0.000164
+      radius: [2, 2.5, 3]
       theta0: [60, 80, 110]
       box: [16, 16]
       lz: 12
@@ -85,10 +92,10 @@ sizes:
       ranks: 1
       mem_mb: 2000
       runtime: 120
-      vars: {s_sf: "{s_sf}", eq: 500, ramp: 2000, settle: 1500, hold: 900, maxchunks: 4, refblocks: 4,
-             block: 150, dalpha: 1, alpha_max: 90, restart_every: 3000, every: 150}
-    sliding:                     # Fig. 9: three Bo sin(alpha) per radius, two radii, each theta0
-      radius: [2, 3]
+      vars: {s_sf: "{s_sf}", g: 0.000492, eq: 500, ramp: 2000, settle: 1500, hold: 900, maxchunks: 4,
+             refblocks: 4, block: 150, dalpha: 1, alpha_max: 90, restart_every: 3000, every: 150}
+    sliding:                     # Fig. 9: 3 inclinations x 3 theta0 at R = 2 h, g = 3 x 0.0001139
+      radius: [2]
       theta0: [60, 80, 110]
       alpha: [30, 60, 90]
       mu: [0.1]
@@ -99,8 +106,8 @@ sizes:
       ranks: 1
       mem_mb: 2000
       runtime: 120
-      vars: {s_sf: "{s_sf}", alpha: "{alpha}", mu: "{mu}", eq: 500, land: 1500, settle: 1000, hold: 1000,
-             tilt: 1000, steps: 10000, restart_every: 2000, every: 200}
+      vars: {s_sf: "{s_sf}", alpha: "{alpha}", mu: "{mu}", g: 0.0003417, eq: 500, land: 1500, settle: 1000,
+             hold: 1000, tilt: 1000, steps: 24000, restart_every: 4000, every: 200}
 
   paper:                         # the paper's grid: section 4.1, and 4.2 on 128 x 64 x 16 h
     critical:                    # R_eq 1.77-5.85 h (9 radii), theta0 60-110 deg

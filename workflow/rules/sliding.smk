@@ -35,6 +35,9 @@ rule analyze_sliding:
         f"{SLIDING}/analysis.log",
     params:
         dir=lambda w: run_dir(w, "sliding"),
+        # the size's gravity, where its vars set one (the deck's default is the paper's g)
+        gflag=lambda w: (f"--g {size_campaign(w.size, 'sliding')['vars']['g']}"
+                         if "g" in size_campaign(w.size, "sliding")["vars"] else ""),
     threads: 1
     resources:
         mem_mb=2000,
@@ -44,4 +47,4 @@ rule analyze_sliding:
         "shopt -s nullglob; logs=(); for f in {params.dir}/log.lammps {params.dir}/log.from*.lammps; "
         "do logs+=(--log $f); done; "
         "{PFSPH} analyze sliding {params.dir}/sliding.dump {params.dir}/sliding.from*.dump \"${{logs[@]}}\" "
-        "--alpha {wildcards.alpha} --mu {wildcards.mu} --quiet --json {output.json} > {log} 2>&1"
+        "--alpha {wildcards.alpha} --mu {wildcards.mu} {params.gflag} --quiet --json {output.json} > {log} 2>&1"
