@@ -24,11 +24,16 @@ set(PFSPH_INSTALL_DIR "lib" CACHE STRING "Install folder of pfsphplugin.so")
 # default it uses every instruction the build machine has.  Switch off for a
 # cluster whose login node differs from its compute nodes.
 option(PFSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+# pair pfsph/omp and fix pfsph/density/omp use OpenMP threads; without OpenMP
+# they are still built and registered, and run on one thread
+option(PFSPH_OPENMP "Thread the /omp styles with OpenMP" ON)
 
 set(PFSPH_SOURCES
   lammps-package/pair_pfsph.cpp
   lammps-package/fix_pfsph_density.cpp
   lammps-package/fix_pfsph_dt.cpp
+  lammps-package/pair_pfsph_omp.cpp
+  lammps-package/fix_pfsph_density_omp.cpp
   lammps-package/pfsph_register.cpp)
 
 # LAMMPS's CMake package version, "2025.7.22.4" (2023 and later) or "20210929"
@@ -68,6 +73,27 @@ if(PFSPH_NATIVE)
   if(PFSPH_HAVE_MARCH_NATIVE)
     target_compile_options(pfsphstyles PRIVATE -march=native)
   endif()
+endif()
+
+if(PFSPH_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+endif()
+if(PFSPH_OPENMP AND OpenMP_CXX_FOUND)
+  separate_arguments(_omp_flags NATIVE_COMMAND "${OpenMP_CXX_FLAGS}")
+  target_compile_options(pfsphstyles PRIVATE ${_omp_flags})
+  if(PFSPH_USE_WHEEL)
+    # compiled with OpenMP but not linked to this machine's libgomp: the
+    # wheel's lmp carries its own copy (lammps.libs/libgomp-*.so), and the
+    # OpenMP calls of the styles bind to it when LAMMPS loads the plugin.
+    # So the process has one OpenMP runtime, one thread pool, and the thread
+    # count that `package omp N` sets there is the one the styles see.
+    message(STATUS "pfsph: OpenMP ${OpenMP_CXX_VERSION} for the /omp styles (runtime: the wheel's libgomp)")
+  else()
+    target_link_libraries(pfsphstyles PRIVATE OpenMP::OpenMP_CXX)
+    message(STATUS "pfsph: OpenMP ${OpenMP_CXX_VERSION} for the /omp styles")
+  endif()
+else()
+  message(STATUS "pfsph: no OpenMP; pair pfsph/omp and fix pfsph/density/omp run on one thread")
 endif()
 
 if(PFSPH_USE_WHEEL)

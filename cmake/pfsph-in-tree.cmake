@@ -55,7 +55,9 @@ function(pfsph_in_tree_add)
   set(_sources
     ${PFSPH_PACKAGE_DIR}/pair_pfsph.cpp
     ${PFSPH_PACKAGE_DIR}/fix_pfsph_density.cpp
-    ${PFSPH_PACKAGE_DIR}/fix_pfsph_dt.cpp)
+    ${PFSPH_PACKAGE_DIR}/fix_pfsph_dt.cpp
+    ${PFSPH_PACKAGE_DIR}/pair_pfsph_omp.cpp
+    ${PFSPH_PACKAGE_DIR}/fix_pfsph_density_omp.cpp)
   target_sources(lammps PRIVATE ${_sources})
   target_include_directories(lammps PRIVATE ${PFSPH_PACKAGE_DIR})
   set_property(SOURCE ${_sources} APPEND PROPERTY COMPILE_DEFINITIONS
@@ -64,7 +66,9 @@ function(pfsph_in_tree_add)
 
   RegisterStyles(${PFSPH_PACKAGE_DIR})
   GenerateStyleHeaders(${LAMMPS_STYLE_HEADERS_DIR})
-  message(STATUS "pfsph: pair pfsph, fix pfsph/density, fix pfsph/dt compiled into LAMMPS "
+  # the /omp styles are threaded when LAMMPS itself is built with OpenMP
+  # (BUILD_OMP, which compiles every source of the lammps target with it)
+  message(STATUS "pfsph: pair pfsph(/omp), fix pfsph/density(/omp), fix pfsph/dt compiled into LAMMPS "
     "${_version} (${PFSPH_PACKAGE_DIR})")
 endfunction()
 

@@ -18,6 +18,7 @@
 
 #include "pair_pfsph.h"
 #include "pfsph_lammps_compat.h"
+#include "pfsph_pair_loops.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -190,12 +191,12 @@ int FixPfsphDensity::setmask()
 
 void FixPfsphDensity::init()
 {
-  auto pair = dynamic_cast<PairPfsph *>(force->pair_match("pfsph", 1));
+  auto pair = PairPfsph::find(force);
   if (!pair) error->all(FLERR, "Fix pfsph/density requires pair_style pfsph");
   h = pair->support();
   kernel = PFSPH::Kernel(h, PFSPH::kernel_alpha(h));
 
-  if (PFSPH::fixes_of_style(modify, "pfsph/density").size() > 1)
+  if (find(modify).size() > 1)
     error->all(FLERR, "Only one fix pfsph/density may be defined");
 
   if (utils::strmatch(update->integrate_style, "^respa"))
@@ -209,6 +210,17 @@ void FixPfsphDensity::init()
 #else
   neighbor->add_request(this);
 #endif
+}
+
+/* ---------------------------------------------------------------------- */
+
+std::vector<FixPfsphDensity *> FixPfsphDensity::find(Modify *modify)
+{
+  std::vector<FixPfsphDensity *> found;
+  for (const char *style : {"pfsph/density", "pfsph/density/omp"})
+    for (auto fix : PFSPH::fixes_of_style(modify, style))
+      found.push_back(dynamic_cast<FixPfsphDensity *>(fix));
+  return found;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -270,7 +282,6 @@ void FixPfsphDensity::check_group_coverage()
 
 void FixPfsphDensity::compute_density()
 {
-  double **x = atom->x;
   const int *type = atom->type;
   const double *mass = atom->mass;
   const double *rmass = atom->rmass;
@@ -288,32 +299,7 @@ void FixPfsphDensity::compute_density()
 #if PFSPH_LEGACY_LAMMPS_API
   list = list_owner->list;
 #endif
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
-    const double mi = rmass ? rmass[i] : mass[type[i]];
-    double rhoi = 0.0;
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xtmp - x[j][0];
-      const double dely = ytmp - x[j][1];
-      const double delz = ztmp - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      // no branch on rsq < h^2: the clamped kernel is exactly 0 beyond h, and a
-      // branch on random distances would be mispredicted for a quarter of the pairs
-      const double w = kernel.value(sqrt(rsq));
-      rhoi += (rmass ? rmass[j] : mass[type[j]]) * w;
-      if (newton_pair || j < nlocal) rho[2 * j] += mi * w;
-    }
-    rho[2 * i] += rhoi;
-  }
+  sum_density();
   if (newton_pair) PFSPH::reverse_comm(comm, this);
 
   if (constant_groupbit) {
@@ -321,6 +307,13 @@ void FixPfsphDensity::compute_density()
     for (int i = 0; i < nlocal; i++)
       if (mask[i] & constant_groupbit) fields[i][0] = constant_rho;
   }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPfsphDensity::sum_density()
+{
+  sum_density_range<2>(0, list->inum, &fields[0][0]);
 }
 
 /* ----------------------------------------------------------------------

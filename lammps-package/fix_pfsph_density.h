@@ -28,6 +28,8 @@ FixStyle(pfsph/density,FixPfsphDensity);
 #include "fix.h"
 #include "pfsph_kernel.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 // equation of state P(rho) with its sound speed and specific internal energy
@@ -69,8 +71,10 @@ class FixPfsphDensity : public Fix {
   PfsphEquationOfState eos;
 
   double sound_speed_sq(double rho) const { return eos.sound_speed_sq(rho); }
+  // every fix pfsph/density or pfsph/density/omp
+  static std::vector<FixPfsphDensity *> find(class Modify *);
 
- private:
+ protected:
   int nmax;
   double h;                 // kernel support, from pair_style pfsph
   PFSPH::Kernel kernel;
@@ -86,7 +90,11 @@ class FixPfsphDensity : public Fix {
     p_rho2[i] = fields[i][1] * inv_rho[i] * inv_rho[i];
   }
   void check_group_coverage();
-  void compute_density();
+  void compute_density();    // self terms, sum_density(), ghost sums sent home, constant group
+  // the pair sums of eq. 16 over the half list (threaded in pfsph/density/omp)
+  virtual void sum_density();
+  // the density loop (pfsph_pair_loops.h): pairs of ilist[iifrom..iito) into rho[STRIDE*i]
+  template <int STRIDE> void sum_density_range(int iifrom, int iito, double *rho);
   void compute_pressure();
 };
 

@@ -85,14 +85,14 @@ int FixPfsphDt::setmask()
 
 void FixPfsphDt::init()
 {
-  auto pair = dynamic_cast<PairPfsph *>(force->pair_match("pfsph", 1));
+  auto pair = PairPfsph::find(force);
   if (!pair) error->all(FLERR, "Fix pfsph/dt requires pair_style pfsph");
   h = pair->support();
   pfsph_pair = pair;
 
-  auto fixes = PFSPH::fixes_of_style(modify, "pfsph/density");
+  auto fixes = FixPfsphDensity::find(modify);
   if (fixes.empty()) error->all(FLERR, "Fix pfsph/dt requires fix pfsph/density");
-  density = dynamic_cast<FixPfsphDensity *>(fixes.front());
+  density = fixes.front();
 
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix pfsph/dt does not support run_style respa");

@@ -24,6 +24,7 @@
 
 #include "fix_pfsph_density.h"
 #include "pfsph_lammps_compat.h"
+#include "pfsph_pair_loops.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -78,92 +79,22 @@ void PairPfsph::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
 
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  const int *type = atom->type;
-  const double *mass = atom->mass;
-  const double *rmass = atom->rmass;
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-  const double *const inv_rho = density->inv_rho;
-  const double *const p_rho2 = density->p_rho2;
-  const bool w2_is_w = kernel2.q_per_r == kernel.q_per_r;
-  const double cutsq_global = cut_global * cut_global;
-  double evdwl = 0.0;
-
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int itype = type[i];
-    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
-    const double vxtmp = v[i][0], vytmp = v[i][1], vztmp = v[i][2];
-    const double mi = rmass ? rmass[i] : mass[itype];
-    const double inv_rhoi = inv_rho[i];
-    const double p_rho2_i = p_rho2[i];
-    const double *s_i = s[itype];
-    const double *mu_i = mu[itype];
-    const double *coh1_i = coh1[itype];
-    const double *coh2_i = coh2[itype];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
-
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xtmp - x[j][0];
-      const double dely = ytmp - x[j][1];
-      const double delz = ztmp - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      // every neighbour is evaluated: beyond the support h the clamped kernels
-      // are exactly 0, and skipping them would cost a mispredicted branch for a
-      // quarter of the pairs.  Coincident atoms have no direction: skipped.
-      if (rsq == 0.0) continue;
-
-      const int jtype = type[j];
-      const double r = sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double mj = rmass ? rmass[j] : mass[jtype];
-
-      double w, dwdq;
-      PFSPH::kernel_shape_and_dq(kernel.q_per_r * r, w, dwdq);
-      const double dwdr = kernel.alpha * kernel.q_per_r * dwdq;
-      const double mimj_dwdr = mi * mj * dwdr;
-
-      const double w2 = w2_is_w ? w : PFSPH::kernel_shape(kernel2.q_per_r * r);
-      const double fcohesion =
-          coh1_i[jtype] * PFSPH::kernel_shape(kernel1.q_per_r * r) + coh2_i[jtype] * w2;
-      const double fpair = (fcohesion - mimj_dwdr * (p_rho2_i + p_rho2[j])) * rinv;
-      const double fvisc = 2.0 * mu_i[jtype] * mimj_dwdr * rinv * inv_rhoi * inv_rho[j];
-
-      const double fx = delx * fpair + fvisc * (vxtmp - v[j][0]);
-      const double fy = dely * fpair + fvisc * (vytmp - v[j][1]);
-      const double fz = delz * fpair + fvisc * (vztmp - v[j][2]);
-
-      fxtmp += fx;
-      fytmp += fy;
-      fztmp += fz;
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
-      }
-
-      if (evflag && rsq < cutsq_global) {
-        if (eflag) evdwl = s_i[jtype] == 0.0 ? 0.0 : cohesion_energy(itype, jtype, r);
-        ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
-      }
-    }
-    f[i][0] += fxtmp;
-    f[i][1] += fytmp;
-    f[i][2] += fztmp;
-  }
+  // atom->f is one contiguous nmax x 3 block (memory->create)
+  SerialTally tally{this};
+  eval(0, list->inum, eflag, atom->f ? atom->f[0] : nullptr, tally);
 
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   pair pfsph or its /omp variant, by exact style name (as fix adapt does)
+------------------------------------------------------------------------- */
+
+PairPfsph *PairPfsph::find(Force *force)
+{
+  Pair *pair = force->pair_match("pfsph", 1);
+  if (!pair) pair = force->pair_match("pfsph/omp", 1);
+  return dynamic_cast<PairPfsph *>(pair);
 }
 
 /* ----------------------------------------------------------------------
@@ -304,11 +235,11 @@ void PairPfsph::init_style()
   if (!comm->ghost_velocity)
     error->all(FLERR, "Pair style pfsph needs ghost velocities for viscosity: use 'comm_modify vel yes'");
 
-  auto fixes = PFSPH::fixes_of_style(modify, "pfsph/density");
+  auto fixes = FixPfsphDensity::find(modify);
   if (fixes.empty())
     error->all(FLERR,
                "Pair style pfsph requires fix pfsph/density (it supplies density and pressure)");
-  density = dynamic_cast<FixPfsphDensity *>(fixes.front());
+  density = fixes.front();
 
 #if PFSPH_LEGACY_LAMMPS_API
   neighbor->request(this, instance_me);

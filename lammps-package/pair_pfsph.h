@@ -50,6 +50,8 @@ class PairPfsph : public Pair {
 
   double support() const { return cut_global; }
   double max_viscosity() const;
+  // the active pair pfsph or pfsph/omp (also inside pair hybrid), or nullptr
+  static PairPfsph *find(class Force *);
 
   enum Cohesion { EACH, SHARED };
 
@@ -62,6 +64,18 @@ class PairPfsph : public Pair {
   double **coh1, **coh2;             // s*A*alpha_1 and s*B*alpha_2
   PFSPH::Kernel kernel, kernel1, kernel2;    // W(h), W1(h1) and W2(h2) with unit amplitude
   class FixPfsphDensity *density;
+
+  // the pair loop (pfsph_pair_loops.h), shared with pair pfsph/omp
+  template <class Tally> void eval(int iifrom, int iito, int eflag, double *f, Tally &tally);
+  // energy/virial of one pair for the serial loop: Pair::ev_tally_xyz
+  struct SerialTally {
+    PairPfsph *pair;
+    void operator()(int i, int j, int nlocal, int newton_pair, double evdwl, double fx, double fy,
+                    double fz, double delx, double dely, double delz) const
+    {
+      pair->ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
+    }
+  };
 
   void allocate();
   void setup_kernels();

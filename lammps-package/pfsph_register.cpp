@@ -18,8 +18,10 @@
 #include "pfsph_plugin_abi.h"
 
 #include "fix_pfsph_density.h"
+#include "fix_pfsph_density_omp.h"
 #include "fix_pfsph_dt.h"
 #include "pair_pfsph.h"
+#include "pair_pfsph_omp.h"
 
 #include "lammps.h"
 
@@ -37,9 +39,19 @@ static Pair *create_pair_pfsph(LAMMPS *lmp)
   return new PairPfsph(lmp);
 }
 
+static Pair *create_pair_pfsph_omp(LAMMPS *lmp)
+{
+  return new PairPfsphOMP(lmp);
+}
+
 static Fix *create_fix_pfsph_density(LAMMPS *lmp, int narg, char **arg)
 {
   return new FixPfsphDensity(lmp, narg, arg);
+}
+
+static Fix *create_fix_pfsph_density_omp(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixPfsphDensityOMP(lmp, narg, arg);
 }
 
 static Fix *create_fix_pfsph_dt(LAMMPS *lmp, int narg, char **arg)
@@ -73,5 +85,19 @@ extern "C" PFSPH_PLUGIN_EXPORT void pfsph_register_styles(void *ptr, void *handl
   plugin.name = "pfsph/dt";
   plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/dt (adaptive time step)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_dt;
+  (*register_style)(&plugin, lmp);
+
+  // the OpenMP variants, found by `-sf omp` as "<style>/omp"; fix pfsph/dt
+  // is O(N) and has none.  Built without OpenMP they run on one thread.
+  plugin.style = "pair";
+  plugin.name = "pfsph/omp";
+  plugin.info = "pfsph " PFSPH_VERSION " pair style pfsph/omp (pair pfsph, OpenMP threads)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_pair_pfsph_omp;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "pfsph/density/omp";
+  plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/density/omp (fix pfsph/density, OpenMP threads)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_density_omp;
   (*register_style)(&plugin, lmp);
 }

@@ -108,11 +108,7 @@ class DropKinematics(DropAnalysis):
 
     def _prepare(self):
         super()._prepare()
-        if self._times is not None and self._times.size != self.n_frames:
-            raise ParameterError(f"{self._times.size} times given for {self.n_frames} analyzed frames")
-        # extent of the drop ahead of and behind its centre of mass, h
-        self._ahead = np.full(self.n_frames, np.nan)
-        self._behind = np.full(self.n_frames, np.nan)
+        prepare_track(self)
 
     def _single_frame(self):
         lengths = self._ts.dimensions[:3].astype(float)
@@ -154,6 +150,16 @@ class DropKinematics(DropAnalysis):
 
 #: Default band of the plateau: windowed velocities within this fraction of the plateau velocity.
 PLATEAU_FRACTION = 0.1
+
+
+def prepare_track(analysis):
+    """Shared ``_prepare`` of the drop trackers (:class:`DropKinematics`, ``sliding.SlidingDrop``): check the
+    times given from a log against the frames, and allocate the drop's extent ahead of and behind its centre
+    of mass (h)."""
+    if analysis._times is not None and analysis._times.size != analysis.n_frames:
+        raise ParameterError(f"{analysis._times.size} times given for {analysis.n_frames} analyzed frames")
+    analysis._ahead = np.full(analysis.n_frames, np.nan)
+    analysis._behind = np.full(analysis.n_frames, np.nan)
 
 
 @dataclass(frozen=True)

@@ -60,7 +60,7 @@ from ..units import PAPER_UNITS
 from . import dimensionless
 from . import drop as dropmod
 from .base import DropAnalysis, PerFrame
-from .kinematics import PLATEAU_FRACTION, fit_velocity, velocity_plateau, window_velocity
+from .kinematics import PLATEAU_FRACTION, fit_velocity, prepare_track, velocity_plateau, window_velocity
 
 #: footprint length / width from which a drop is elongated (Fig. 10)
 ELONGATED_ASPECT = 1.5
@@ -447,10 +447,7 @@ class SlidingDrop(DropAnalysis):
 
     def _prepare(self):
         super()._prepare()
-        if self._times is not None and self._times.size != self.n_frames:
-            raise ParameterError(f"{self._times.size} times given for {self.n_frames} analyzed frames")
-        self._ahead = np.full(self.n_frames, np.nan)
-        self._behind = np.full(self.n_frames, np.nan)
+        prepare_track(self)
 
     def _single_frame(self):
         lengths = self._ts.dimensions[:3].astype(float)

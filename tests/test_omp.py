@@ -1,0 +1,280 @@
+"""pair pfsph/omp and fix pfsph/density/omp against the plain styles.
+
+The /omp styles split the pair loops over OpenMP threads (``package omp N``
+sets the count).  Their results must be those of pair pfsph and fix
+pfsph/density up to the order of floating-point sums: per-atom forces,
+density, pressure, per-atom energy and virial (``compute pe/atom``,
+``compute stress/atom``), thermo pe, the EOS energy and the pressure tensor,
+after the setup force evaluation (step 0) and after 50 steps.  Error norm
+as in ``test_reference_forces.py``: for each quantity max_i |omp_i -
+plain_i| / max_i |plain_i| < 1e-10 (the pressure tensor normalised by its
+largest component).
+
+Scenes: a drop on a constant-density wall (fixed z boundary, fix pfsph/dt,
+two atom types) and a periodic bulk box with displaced lattice sites; both
+EOSs, newton on and off.  The /omp styles are reached both ways LAMMPS
+offers: ``-sf omp -pk omp 2`` on the command line with the plain deck, and
+``pair_style pfsph/omp`` / ``fix pfsph/density/omp`` with ``package omp
+N`` (N = 1 or 2) in the deck.  Then fix adapt (which finds the /omp style
+through the suffix), a restart file written and read by the /omp style,
+single() (compute pair/local), 2 MPI ranks x 2 threads, and the error
+without ``package omp``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import read_dump_frames, run_lammps
+
+RTOL = 1e-10
+STEPS = 50
+
+EOS = {
+    "vdw": "eos vdw 1.6 3.0 0.3333333333 scale 16.9975",
+    "linear": "eos linear 1.0 39.2",
+}
+
+# a drop of radius 1.2 h, 0.3 h above a wall 0.6 h thick held at rho0
+DROP = """boundary p p f
+lattice fcc 39.2
+region box block 0 5 0 5 -0.2 5 units box
+create_box 2 box
+region wall block INF INF INF INF 0 0.6 units box
+region drop sphere 2.5 2.5 2.1 1.2 units box
+create_atoms 2 region wall
+create_atoms 1 region drop
+mass * 1.0
+group wall type 2
+group fluid type 1
+velocity fluid create 0.05 4928 loop geom
+pair_style {pair} 1.0 cohesion shared
+pair_coeff 1 1 0.078 0.1
+pair_coeff 1 2 0.06 0.1
+pair_coeff 2 2 0.0 0.1
+fix dens all {dens} {eos} constant wall 39.2
+fix dt fluid pfsph/dt dtmax 0.005
+fix nve fluid nve
+"""
+
+# 500 atoms of a 5^3 fcc lattice at rho0, every site displaced at random
+BULK = """boundary p p p
+lattice fcc 39.2
+region box block 0 5 0 5 0 5
+create_box 1 box
+create_atoms 1 box
+mass * 1.0
+displace_atoms all random 0.05 0.05 0.05 8123 units box
+velocity all create 0.05 4928 loop geom
+pair_style {pair} 1.0 cohesion shared
+pair_coeff 1 1 0.078 0.1
+fix dens all {dens} {eos}
+fix nve all nve
+timestep 0.005
+"""
+
+SCENES = {"drop": DROP, "bulk": BULK}
+
+OUTPUT = """compute pe all pe/atom
+compute st all stress/atom NULL
+thermo_style custom step dt pe f_dens press pxx pyy pzz pxy pxz pyz
+thermo_modify norm no format float %.17g
+thermo {steps}
+dump d all custom {steps} dump.txt id x y z vx vy vz fx fy fz f_dens[1] f_dens[2] &
+  c_pe c_st[1] c_st[2] c_st[3] c_st[4] c_st[5] c_st[6]
+dump_modify d sort id format float %.17g
+run {steps}
+"""
+
+SUFFIX_2 = ("-sf", "omp", "-pk", "omp", "2")
+PRESSURE = ("Pxx", "Pyy", "Pzz", "Pxy", "Pxz", "Pyz")
+
+
+def deck(scene, eos, newton, threads=None, steps=STEPS):
+    """The scene's deck; ``threads``: the /omp styles by name with ``package omp threads``."""
+    omp = threads is not None
+    head = f"units lj\natom_style atomic\nnewton {newton}\ncomm_modify vel yes\n"
+    if omp:
+        head += f"package omp {threads}\n"
+    body = SCENES[scene].format(pair="pfsph/omp" if omp else "pfsph",
+                                dens="pfsph/density/omp" if omp else "pfsph/density",
+                                eos=EOS[eos])
+    return head + body + OUTPUT.format(steps=steps)
+
+
+def run(folder, text, nprocs=1, extra_args=()):
+    return run_lammps(text, folder, nprocs=nprocs, extra_args=extra_args, timeout=300)
+
+
+def max_rel(got, want):
+    got, want = np.asarray(got, float), np.asarray(want, float)
+    norm = np.max(np.abs(want))
+    return float(np.max(np.abs(got - want)) / norm) if norm > 0 else float(np.max(np.abs(got)))
+
+
+def errors(plain, other):
+    """Largest relative difference of every dumped column and thermo quantity."""
+    worst = {}
+    frames_p, frames_o = (read_dump_frames(r.path("dump.txt")) for r in (plain, other))
+    assert [f.timestep for f in frames_p] == [f.timestep for f in frames_o]
+    assert len(frames_p) >= 2
+    for fp, fo in zip(frames_p, frames_o):
+        np.testing.assert_array_equal(fp["id"], fo["id"])
+        for col in fp.columns:
+            if col != "id":
+                worst[col] = max(worst.get(col, 0.0), max_rel(fo[col], fp[col]))
+    tp, to = plain.thermo(), other.thermo()
+    np.testing.assert_array_equal(tp["Step"], to["Step"])
+    for col in ("Dt", "PotEng", "f_dens", "Press"):
+        worst[col] = max_rel(to[col], tp[col])
+    tensor_p = np.column_stack([tp[c] for c in PRESSURE])
+    tensor_o = np.column_stack([to[c] for c in PRESSURE])
+    worst["pressure tensor"] = max_rel(tensor_o, tensor_p)
+    return worst
+
+
+def assert_used_omp(result, threads, nprocs=1):
+    """The run had the /omp styles and ran on the given MPI ranks x threads."""
+    log = result.log
+    assert "pair pfsph/omp, perpetual" in log, (
+        "pair style is not pfsph/omp (a plugin built before the /omp styles? rebuild it)")
+    assert "fix pfsph/density/omp, perpetual" in log, "density fix is not pfsph/density/omp"
+    assert f"with {nprocs} MPI tasks x {threads} OpenMP threads" in log
+
+
+def assert_same(plain, other, label):
+    worst = errors(plain, other)
+    assert max(worst.values()) < RTOL, (label, worst)
+
+
+CASES = [(scene, eos, newton) for scene in SCENES for eos in EOS for newton in ("on", "off")]
+
+
+@pytest.mark.parametrize("scene,eos,newton", CASES, ids=["-".join(c) for c in CASES])
+def test_omp_styles_match_plain(tmp_path, scene, eos, newton):
+    plain = run(tmp_path / "plain", deck(scene, eos, newton))
+    # the explicit styles on 1 thread for one EOS and 2 for the other, so that
+    # each scene and newton setting sees both thread counts
+    threads = 1 if eos == "vdw" else 2
+    runs = {
+        "-sf omp -pk omp 2": (run(tmp_path / "suffix", deck(scene, eos, newton), extra_args=SUFFIX_2), 2),
+        f"pair_style pfsph/omp, package omp {threads}":
+            (run(tmp_path / "explicit", deck(scene, eos, newton, threads=threads)), threads),
+    }
+    for label, (result, nthreads) in runs.items():
+        assert_used_omp(result, nthreads)
+        assert_same(plain, result, label)
+    # the comparison sees the physics: the fluid moved and felt forces
+    frames = read_dump_frames(plain.path("dump.txt"))
+    assert max_rel(frames[-1].vec("x", "y", "z"), frames[0].vec("x", "y", "z")) > 1e-6
+    assert np.max(np.abs(frames[0].vec("fx", "fy", "fz"))) > 1e-3
+
+
+def test_two_ranks_times_two_threads(tmp_path):
+    """MPI x threads: 2 ranks of 2 threads each (ghost density sums sent home) vs 2 plain ranks.
+
+    (create_atoms numbers the atoms by rank, so both runs use 2 ranks.)
+    """
+    plain = run(tmp_path / "plain", deck("drop", "vdw", "on"), nprocs=2)
+    hybrid = run(tmp_path / "hybrid", deck("drop", "vdw", "on"), nprocs=2, extra_args=SUFFIX_2)
+    assert_used_omp(hybrid, 2, nprocs=2)
+    assert_same(plain, hybrid, "2 ranks x 2 threads")
+
+
+ADAPT = """units lj
+atom_style atomic
+comm_modify vel yes
+""" + BULK.format(pair="pfsph", dens="pfsph/density", eos=EOS["vdw"]) + """
+variable ramp equal 0.05+0.001*step
+fix ad all adapt 1 pair pfsph s 1 1 v_ramp
+""" + OUTPUT.format(steps=20)
+
+
+def test_fix_adapt_finds_omp_style_through_suffix(tmp_path):
+    """'fix adapt ... pair pfsph s' with -sf omp adapts pair pfsph/omp (s ramped every step)."""
+    plain = run(tmp_path / "plain", ADAPT)
+    omp = run(tmp_path / "omp", ADAPT, extra_args=SUFFIX_2)
+    assert_used_omp(omp, 2)
+    assert_same(plain, omp, "fix adapt")
+    # the ramp changed the cohesion energy: adapt really acted
+    pe = plain.thermo()["PotEng"]
+    assert abs(pe[-1] - pe[0]) > 1e-3 * abs(pe[0])
+
+
+# inviscid, so that the force after read_restart equals the one of the
+# uninterrupted run (see test_restart_adapt.py on viscosity and restarts)
+RESTART_WRITE = """units lj
+atom_style atomic
+comm_modify vel yes
+""" + BULK.format(pair="pfsph", dens="pfsph/density", eos=EOS["linear"]).replace(
+    "pair_coeff 1 1 0.078 0.1", "pair_coeff 1 1 0.078 0.0") + """
+thermo_modify format float %.17g
+run 20
+write_restart state.restart
+dump d all custom 1 forces.txt id fx fy fz
+dump_modify d sort id format float %.17g
+run 0
+"""
+
+RESTART_READ = """units lj
+atom_style atomic
+comm_modify vel yes
+read_restart ../write/state.restart
+fix dens all pfsph/density eos linear 1.0 39.2
+dump d all custom 1 forces.txt id fx fy fz
+dump_modify d sort id format float %.17g
+run 0
+"""
+
+
+def test_restart_written_and_read_by_omp_style(tmp_path):
+    """A restart of pfsph/omp read with -sf omp continues the /omp run.
+
+    LAMMPS stores the style without its suffix ("pfsph"); -sf omp makes it
+    pfsph/omp again.  The forces after read_restart are those of the
+    uninterrupted /omp run.
+    """
+    write = run(tmp_path / "write", RESTART_WRITE, extra_args=SUFFIX_2)
+    read = run(tmp_path / "read", RESTART_READ, extra_args=SUFFIX_2)
+    assert_used_omp(write, 2)
+    assert_used_omp(read, 2)
+    assert "restoring pair style pfsph/omp from restart" in read.log
+    want = read_dump_frames(write.path("forces.txt"))[-1]
+    got = read_dump_frames(read.path("forces.txt"))[-1]
+    assert max_rel(got.vec("fx", "fy", "fz"), want.vec("fx", "fy", "fz")) < RTOL
+
+
+PAIR_LOCAL = """units lj
+atom_style atomic
+comm_modify vel yes
+""" + BULK.format(pair="pfsph", dens="pfsph/density", eos=EOS["vdw"]) + """
+compute pl all pair/local dist eng force
+dump pl all local 1 pairs.txt c_pl[1] c_pl[2] c_pl[3]
+dump_modify pl format float %.17g
+run 0
+"""
+
+
+def test_single_same_as_plain(tmp_path):
+    """single() of pfsph/omp (through compute pair/local) is pair pfsph's."""
+    plain = run(tmp_path / "plain", PAIR_LOCAL)
+    omp = run(tmp_path / "omp", PAIR_LOCAL, extra_args=SUFFIX_2)
+    assert_used_omp(omp, 2)
+
+    def rows(result):
+        lines = result.path("pairs.txt").read_text().splitlines()
+        start = next(k for k, ln in enumerate(lines) if ln.startswith("ITEM: ENTRIES")) + 1
+        data = np.array([[float(v) for v in ln.split()] for ln in lines[start:]])
+        return data[np.lexsort(data.T[::-1])]
+
+    a, b = rows(plain), rows(omp)
+    assert a.shape == b.shape and len(a) > 1000
+    assert max_rel(b, a) < RTOL
+
+
+def test_omp_style_needs_package_omp(tmp_path):
+    text = deck("bulk", "vdw", "on", threads=1).replace("package omp 1\n", "")
+    result = run_lammps(text, tmp_path, check=False)
+    assert result.returncode != 0
+    assert "The 'package omp' command is required for /omp styles" in result.output
