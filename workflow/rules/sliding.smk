@@ -43,8 +43,11 @@ rule analyze_sliding:
         mem_mb=2000,
         runtime=30,
     shell:
-        # every attempt's dump and log: sliding.dump + sliding.from<step>.dump, log.lammps + log.from<step>.lammps
+        # every attempt's dump and log: sliding.dump + sliding.from<step>.dump, log.lammps + log.from<step>.lammps;
+        # a run killed before its dump started (the landing stages) has no sliding.dump, only the resumed one's
         "shopt -s nullglob; logs=(); for f in {params.dir}/log.lammps {params.dir}/log.from*.lammps; "
-        "do logs+=(--log $f); done; "
-        "{PFSPH} analyze sliding {params.dir}/sliding.dump {params.dir}/sliding.from*.dump \"${{logs[@]}}\" "
+        "do if [ -e $f ]; then logs+=(--log $f); fi; done; "
+        "dumps=(); for f in {params.dir}/sliding.dump {params.dir}/sliding.from*.dump; "
+        "do if [ -e $f ]; then dumps+=($f); fi; done; "
+        "{PFSPH} analyze sliding \"${{dumps[@]}}\" \"${{logs[@]}}\" "
         "--alpha {wildcards.alpha} --mu {wildcards.mu} {params.gflag} --quiet --json {output.json} > {log} 2>&1"
