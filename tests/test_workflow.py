@@ -104,6 +104,9 @@ def jobs_in_log(log_text):
     return {o.strip() for line in re.findall(r"^\s+output: (.+)$", log_text, flags=re.M) for o in line.split(",")}
 
 
+NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
+
+
 def same_tables(a, b, tolerance):
     """Two results tables with the same rows and the same values, cost columns aside; numbers to
     ``tolerance`` (relative, or absolute near 0)."""
@@ -114,7 +117,11 @@ def same_tables(a, b, tolerance):
             try:
                 fx, fy = float(x), float(y)
             except ValueError:
-                assert x == y, (name, key, x, y)
+                # text (a reason, a detail) may quote measured numbers: same words, numbers to the tolerance
+                nx, ny = NUMBER.findall(x), NUMBER.findall(y)
+                assert NUMBER.sub("#", x) == NUMBER.sub("#", y) and len(nx) == len(ny), (name, key, x, y)
+                assert all(math.isclose(float(u), float(v), rel_tol=tolerance, abs_tol=tolerance)
+                           for u, v in zip(nx, ny)), (name, key, x, y)
                 continue
             if math.isnan(fx) and math.isnan(fy):
                 continue
