@@ -63,6 +63,12 @@ function(pfsph_in_tree_add)
   set_property(SOURCE ${_sources} APPEND PROPERTY COMPILE_DEFINITIONS
     PFSPH_LAMMPS_VERSION_NUMBER=${_number})
   set_property(SOURCE ${_sources} APPEND PROPERTY COMPILE_OPTIONS -fno-math-errno)
+  # the pair loops' `#pragma omp simd` (vectorisation only, no OpenMP runtime)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-fopenmp-simd PFSPH_HAVE_OPENMP_SIMD)
+  if(PFSPH_HAVE_OPENMP_SIMD)
+    set_property(SOURCE ${_sources} APPEND PROPERTY COMPILE_OPTIONS -fopenmp-simd)
+  endif()
 
   RegisterStyles(${PFSPH_PACKAGE_DIR})
   GenerateStyleHeaders(${LAMMPS_STYLE_HEADERS_DIR})

@@ -95,6 +95,7 @@ class FixPfsphDensity : public Fix {
   virtual void sum_density();
   // the density loop (pfsph_pair_loops.h): pairs of ilist[iifrom..iito) into rho[STRIDE*i]
   template <int STRIDE> void sum_density_range(int iifrom, int iito, double *rho);
+  template <int STRIDE, int MASSES> void sum_density_masses(int iifrom, int iito, double *rho);
   void compute_pressure();
 };
 

@@ -67,12 +67,25 @@ class PairPfsph : public Pair {
 
   // the pair loop (pfsph_pair_loops.h), shared with pair pfsph/omp
   template <class Tally> void eval(int iifrom, int iito, int eflag, double *f, Tally &tally);
+  template <class Tally, int MASSES, bool W2_IS_W> void eval_masses(int iifrom, int iito, int eflag, double *f, Tally &tally);
   // energy/virial of one pair for the serial loop: Pair::ev_tally_xyz
   struct SerialTally {
     PairPfsph *pair;
     void operator()(int i, int j, int nlocal, int newton_pair, double evdwl, double fx, double fy,
                     double fz, double delx, double dely, double delz) const
     {
+      // thermo steps ask for the global energy only (the virial comes from
+      // F.r, vflag_fdotr): add it here instead of calling into LAMMPS per pair
+      if (!pair->vflag_either && !pair->eflag_atom) {
+        if (!pair->eflag_global) return;
+        if (newton_pair) {
+          pair->eng_vdwl += evdwl;
+        } else {
+          if (i < nlocal) pair->eng_vdwl += 0.5 * evdwl;
+          if (j < nlocal) pair->eng_vdwl += 0.5 * evdwl;
+        }
+        return;
+      }
       pair->ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
     }
   };

@@ -37,37 +37,83 @@
 namespace LAMMPS_NS {
 
 /* ----------------------------------------------------------------------
+   Both loops take the neighbours of atom i in blocks of PAIR_BLOCK.  A SIMD
+   loop computes the contributions of a block from gathered positions,
+   velocities and densities, adds them to atom i's sums and keeps them in a
+   small buffer; a scalar loop then adds the buffer to the j atoms.  Only the
+   first loop is vectorised: the j atoms of one list are distinct, but the
+   compiler cannot know it.  On AVX-512 the block loop runs 8 pairs at once.
+------------------------------------------------------------------------- */
+
+static constexpr int PAIR_BLOCK = 128;
+
+// where a pair loop takes the masses from: one mass for every type (the
+// common case, which saves two gathers per pair), per type, or per atom
+enum PairMasses { MASS_UNIFORM, MASS_PER_TYPE, MASS_PER_ATOM };
+
+inline PairMasses pair_masses(const Atom *atom)
+{
+  if (atom->rmass) return MASS_PER_ATOM;
+  for (int t = 2; t <= atom->ntypes; t++)
+    if (atom->mass[t] != atom->mass[1]) return MASS_PER_TYPE;
+  return MASS_UNIFORM;
+}
+
+/* ----------------------------------------------------------------------
    forces of the pairs of ilist[iifrom..iito) into f (nall x 3, flat);
    energy and virial of each pair inside the cutoff go to tally(...), with
    the arguments of Pair::ev_tally_xyz less ecoul
 ------------------------------------------------------------------------- */
 
-template <class Tally>
-void PairPfsph::eval(int iifrom, int iito, int eflag, double *const f, Tally &tally)
+template <class Tally> void PairPfsph::eval(int iifrom, int iito, int eflag, double *const f, Tally &tally)
 {
-  double **x = atom->x;
-  double **v = atom->v;
-  const int *type = atom->type;
-  const double *mass = atom->mass;
-  const double *rmass = atom->rmass;
+  // W2 has the support of W when cohesion f2 = 1 (the default): one kernel less per pair
+  const bool w2_is_w = kernel2.q_per_r == kernel.q_per_r;
+  switch (pair_masses(atom)) {
+    case MASS_UNIFORM:
+      if (w2_is_w) eval_masses<Tally, MASS_UNIFORM, true>(iifrom, iito, eflag, f, tally);
+      else eval_masses<Tally, MASS_UNIFORM, false>(iifrom, iito, eflag, f, tally);
+      break;
+    case MASS_PER_TYPE:
+      if (w2_is_w) eval_masses<Tally, MASS_PER_TYPE, true>(iifrom, iito, eflag, f, tally);
+      else eval_masses<Tally, MASS_PER_TYPE, false>(iifrom, iito, eflag, f, tally);
+      break;
+    case MASS_PER_ATOM:
+      if (w2_is_w) eval_masses<Tally, MASS_PER_ATOM, true>(iifrom, iito, eflag, f, tally);
+      else eval_masses<Tally, MASS_PER_ATOM, false>(iifrom, iito, eflag, f, tally);
+      break;
+  }
+}
+
+template <class Tally, int MASSES, bool W2_IS_W>
+void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Tally &tally)
+{
+  // atom->x and atom->v are contiguous nmax x 3 blocks (memory->create)
+  const double *const x = atom->x[0];
+  const double *const v = atom->v[0];
+  const int *const type = atom->type;
+  const double *const mass = atom->mass;
+  const double *const rmass = atom->rmass;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const double *const inv_rho = density->inv_rho;
   const double *const p_rho2 = density->p_rho2;
-  const bool w2_is_w = kernel2.q_per_r == kernel.q_per_r;
   const double cutsq_global = cut_global * cut_global;
-  double evdwl = 0.0;
+  const double q_per_r = kernel.q_per_r, q1_per_r = kernel1.q_per_r, q2_per_r = kernel2.q_per_r;
+  const double dwdr_scale = kernel.alpha * kernel.q_per_r;
 
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  double bfx[PAIR_BLOCK], bfy[PAIR_BLOCK], bfz[PAIR_BLOCK];
+
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
-    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
-    const double vxtmp = v[i][0], vytmp = v[i][1], vztmp = v[i][2];
-    const double mi = rmass ? rmass[i] : mass[itype];
+    const double xtmp = x[3 * i + 0], ytmp = x[3 * i + 1], ztmp = x[3 * i + 2];
+    const double vxtmp = v[3 * i + 0], vytmp = v[3 * i + 1], vztmp = v[3 * i + 2];
+    const double mi = MASSES == MASS_PER_ATOM ? rmass[i] : mass[itype];
     const double inv_rhoi = inv_rho[i];
     const double p_rho2_i = p_rho2[i];
     const double *s_i = s[itype];
@@ -78,49 +124,67 @@ void PairPfsph::eval(int iifrom, int iito, int eflag, double *const f, Tally &ta
     const int jnum = numneigh[i];
     double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
 
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xtmp - x[j][0];
-      const double dely = ytmp - x[j][1];
-      const double delz = ztmp - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
+    for (int jfrom = 0; jfrom < jnum; jfrom += PAIR_BLOCK) {
+      const int nblock = jnum - jfrom < PAIR_BLOCK ? jnum - jfrom : PAIR_BLOCK;
+      const int *const jblock = jlist + jfrom;
+
       // every neighbour is evaluated: beyond the support h the clamped kernels
-      // are exactly 0, and skipping them would cost a mispredicted branch for a
-      // quarter of the pairs.  Coincident atoms have no direction: skipped.
-      if (rsq == 0.0) continue;
+      // are exactly 0.  Coincident atoms have no direction: rinv = 0 makes
+      // their pair add exactly nothing.
+#pragma omp simd reduction(+ : fxtmp, fytmp, fztmp)
+      for (int k = 0; k < nblock; k++) {
+        const int j = jblock[k] & NEIGHMASK;
+        const double delx = xtmp - x[3 * j + 0];
+        const double dely = ytmp - x[3 * j + 1];
+        const double delz = ztmp - x[3 * j + 2];
+        const double rsq = delx * delx + dely * dely + delz * delz;
+        const int jtype = type[j];
+        const double r = sqrt(rsq);
+        const double rinv = rsq > 0.0 ? 1.0 / r : 0.0;
+        const double mj = MASSES == MASS_PER_ATOM ? rmass[j] : MASSES == MASS_PER_TYPE ? mass[jtype] : mi;
 
-      const int jtype = type[j];
-      const double r = sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double mj = rmass ? rmass[j] : mass[jtype];
+        double w, dwdq;
+        PFSPH::kernel_shape_and_dq(q_per_r * r, w, dwdq);
+        const double mimj_dwdr = mi * mj * (dwdr_scale * dwdq);
 
-      double w, dwdq;
-      PFSPH::kernel_shape_and_dq(kernel.q_per_r * r, w, dwdq);
-      const double dwdr = kernel.alpha * kernel.q_per_r * dwdq;
-      const double mimj_dwdr = mi * mj * dwdr;
+        const double w2 = W2_IS_W ? w : PFSPH::kernel_shape(q2_per_r * r);
+        const double fcohesion = coh1_i[jtype] * PFSPH::kernel_shape(q1_per_r * r) + coh2_i[jtype] * w2;
+        const double fpair = (fcohesion - mimj_dwdr * (p_rho2_i + p_rho2[j])) * rinv;
+        const double fvisc = 2.0 * mu_i[jtype] * mimj_dwdr * rinv * inv_rhoi * inv_rho[j];
 
-      const double w2 = w2_is_w ? w : PFSPH::kernel_shape(kernel2.q_per_r * r);
-      const double fcohesion =
-          coh1_i[jtype] * PFSPH::kernel_shape(kernel1.q_per_r * r) + coh2_i[jtype] * w2;
-      const double fpair = (fcohesion - mimj_dwdr * (p_rho2_i + p_rho2[j])) * rinv;
-      const double fvisc = 2.0 * mu_i[jtype] * mimj_dwdr * rinv * inv_rhoi * inv_rho[j];
-
-      const double fx = delx * fpair + fvisc * (vxtmp - v[j][0]);
-      const double fy = dely * fpair + fvisc * (vytmp - v[j][1]);
-      const double fz = delz * fpair + fvisc * (vztmp - v[j][2]);
-
-      fxtmp += fx;
-      fytmp += fy;
-      fztmp += fz;
-      if (newton_pair || j < nlocal) {
-        f[3 * j + 0] -= fx;
-        f[3 * j + 1] -= fy;
-        f[3 * j + 2] -= fz;
+        const double fx = delx * fpair + fvisc * (vxtmp - v[3 * j + 0]);
+        const double fy = dely * fpair + fvisc * (vytmp - v[3 * j + 1]);
+        const double fz = delz * fpair + fvisc * (vztmp - v[3 * j + 2]);
+        bfx[k] = fx;
+        bfy[k] = fy;
+        bfz[k] = fz;
+        fxtmp += fx;
+        fytmp += fy;
+        fztmp += fz;
       }
 
-      if (evflag && rsq < cutsq_global) {
-        if (eflag) evdwl = s_i[jtype] == 0.0 ? 0.0 : cohesion_energy(itype, jtype, r);
-        tally(i, j, nlocal, newton_pair, evdwl, fx, fy, fz, delx, dely, delz);
+      for (int k = 0; k < nblock; k++) {
+        const int j = jblock[k] & NEIGHMASK;
+        if (newton_pair || j < nlocal) {
+          f[3 * j + 0] -= bfx[k];
+          f[3 * j + 1] -= bfy[k];
+          f[3 * j + 2] -= bfz[k];
+        }
+      }
+
+      if (evflag) {
+        for (int k = 0; k < nblock; k++) {
+          const int j = jblock[k] & NEIGHMASK;
+          const double delx = xtmp - x[3 * j + 0];
+          const double dely = ytmp - x[3 * j + 1];
+          const double delz = ztmp - x[3 * j + 2];
+          const double rsq = delx * delx + dely * dely + delz * delz;
+          if (rsq == 0.0 || rsq >= cutsq_global) continue;
+          const int jtype = type[j];
+          const double evdwl =
+              (eflag && s_i[jtype] != 0.0) ? cohesion_energy(itype, jtype, sqrt(rsq)) : 0.0;
+          tally(i, j, nlocal, newton_pair, evdwl, bfx[k], bfy[k], bfz[k], delx, dely, delz);
+        }
       }
     }
     f[3 * i + 0] += fxtmp;
@@ -135,38 +199,60 @@ void PairPfsph::eval(int iifrom, int iito, int eflag, double *const f, Tally &ta
    self terms are not included
 ------------------------------------------------------------------------- */
 
-template <int STRIDE>
-void FixPfsphDensity::sum_density_range(int iifrom, int iito, double *const rho)
+template <int STRIDE> void FixPfsphDensity::sum_density_range(int iifrom, int iito, double *const rho)
 {
-  double **x = atom->x;
-  const int *type = atom->type;
-  const double *mass = atom->mass;
-  const double *rmass = atom->rmass;
+  switch (pair_masses(atom)) {
+    case MASS_UNIFORM: sum_density_masses<STRIDE, MASS_UNIFORM>(iifrom, iito, rho); break;
+    case MASS_PER_TYPE: sum_density_masses<STRIDE, MASS_PER_TYPE>(iifrom, iito, rho); break;
+    case MASS_PER_ATOM: sum_density_masses<STRIDE, MASS_PER_ATOM>(iifrom, iito, rho); break;
+  }
+}
+
+template <int STRIDE, int MASSES>
+void FixPfsphDensity::sum_density_masses(int iifrom, int iito, double *const rho)
+{
+  const double *const x = atom->x[0];
+  const int *const type = atom->type;
+  const double *const mass = atom->mass;
+  const double *const rmass = atom->rmass;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
+  const double q_per_r = kernel.q_per_r, alpha = kernel.alpha;
 
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  double bw[PAIR_BLOCK];
+
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
-    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
-    const double mi = rmass ? rmass[i] : mass[type[i]];
+    const double xtmp = x[3 * i + 0], ytmp = x[3 * i + 1], ztmp = x[3 * i + 2];
+    const double mi = MASSES == MASS_PER_ATOM ? rmass[i] : mass[type[i]];
     double rhoi = 0.0;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xtmp - x[j][0];
-      const double dely = ytmp - x[j][1];
-      const double delz = ztmp - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      // no branch on rsq < h^2: the clamped kernel is exactly 0 beyond h, and a
-      // branch on random distances would be mispredicted for a quarter of the pairs
-      const double w = kernel.value(sqrt(rsq));
-      rhoi += (rmass ? rmass[j] : mass[type[j]]) * w;
-      if (newton_pair || j < nlocal) rho[STRIDE * j] += mi * w;
+
+    for (int jfrom = 0; jfrom < jnum; jfrom += PAIR_BLOCK) {
+      const int nblock = jnum - jfrom < PAIR_BLOCK ? jnum - jfrom : PAIR_BLOCK;
+      const int *const jblock = jlist + jfrom;
+
+      // no test of rsq < h^2: the clamped kernel is exactly 0 beyond h
+#pragma omp simd reduction(+ : rhoi)
+      for (int k = 0; k < nblock; k++) {
+        const int j = jblock[k] & NEIGHMASK;
+        const double delx = xtmp - x[3 * j + 0];
+        const double dely = ytmp - x[3 * j + 1];
+        const double delz = ztmp - x[3 * j + 2];
+        const double w = alpha * PFSPH::kernel_shape(q_per_r * sqrt(delx * delx + dely * dely + delz * delz));
+        bw[k] = w;
+        rhoi += (MASSES == MASS_PER_ATOM ? rmass[j] : MASSES == MASS_PER_TYPE ? mass[type[j]] : mi) * w;
+      }
+
+      for (int k = 0; k < nblock; k++) {
+        const int j = jblock[k] & NEIGHMASK;
+        if (newton_pair || j < nlocal) rho[STRIDE * j] += mi * bw[k];
+      }
     }
     rho[STRIDE * i] += rhoi;
   }

@@ -33,3 +33,37 @@ def test_speedup_between_rank_counts():
 def test_machine_names_the_cpu():
     info = bench.machine()
     assert info["cores"] >= 1 and info["cpu"]
+
+
+def test_hybrid_speedup_against_one_rank_one_thread_within_rounds():
+    runs = [{"ranks": r, "threads": t, "round": rnd, "particle_steps_per_s": rate * f}
+            for rnd, f in ((0, 1.0), (1, 0.5)) for (r, t), rate in (((1, 1), 100.0), ((2, 1), 190.0), ((1, 2), 170.0))]
+    h = bench.summarise_hybrid(runs)
+    assert h[(2, 1)]["speedup"]["median"] == pytest.approx(1.9)
+    assert h[(1, 2)]["speedup"]["min"] == pytest.approx(1.7)
+    assert h[(1, 1)]["best"] == 100.0 and h[(1, 1)]["median"] == 75.0
+
+
+def test_sizes_cost_per_core_relative_to_cheapest():
+    runs = [{"atoms": n, "ranks": 1, "round": 0, "particle_steps_per_s": rate, "bytes_per_particle": b}
+            for n, rate, b in ((2048, 5e5, 900.0), (16384, 1e6, 800.0), (131072, 8e5, 780.0))]
+    s = bench.summarise_sizes(runs)
+    assert s[16384]["ns_per_particle_step"] == pytest.approx(1000.0)
+    assert s[2048]["relative"] == pytest.approx(2.0) and s[131072]["relative"] == pytest.approx(1.25)
+    assert s[2048]["bytes_per_particle"] == 900.0
+
+
+def test_targets_report_met_and_missed():
+    summary = {"table": {("pfsph", 2): {"median": 1.1e6}},
+               "ratios": {("pfsph", "sph/taitwater/morris", 1): {"median": 1.9, "min": 1.8, "max": 2.0}},
+               "speedup": {"pfsph": {"median": 1.85, "min": 1.8, "max": 1.9}}}
+    sizes = {2048: {"relative": 1.4}, 16384: {"relative": 1.0}}
+    rows = {w: (v, met) for w, v, _, met in bench.targets(summary, None, sizes)}
+    assert rows["pfsph on 2 cores, particle-steps/s (median, best layout)"] == (1.1e6, True)
+    assert rows["pfsph / sph/taitwater/morris at 1 rank(s)"] == (1.9, False)
+    assert rows["pfsph speed-up 1 -> 2 MPI ranks"] == (1.85, True)
+    assert [met for w, (v, met) in rows.items() if w.startswith("cost per particle-step")] == [False]
+
+
+def test_equal_particle_steps_per_size():
+    assert bench.steps_for(16) == 300 and bench.steps_for(8) == 2400 and bench.steps_for(64) == 20

@@ -63,7 +63,8 @@ def lmp_command(nprocs: int = 1) -> list[str]:
 
 
 def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress=False,
-             log_name="log.lammps", timeout=None, params="calibrated") -> RunResult:
+             log_name="log.lammps", timeout=None, params="calibrated", extra_args=(),
+             extra_env=None) -> RunResult:
     """Run ``lmp -in deck`` in ``workdir``.
 
     Parameters
@@ -88,6 +89,10 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
         Model parameter set whose include file (``inputs/params_<params>.lmp``, written from
         :mod:`pfsph.params`) is passed as ``-var params PATH``: ``calibrated`` (default) or ``paper``.
         A ``params`` entry in ``variables`` wins; ``None`` passes none.
+    extra_args : sequence of str, optional
+        More ``lmp`` command-line arguments, e.g. ``["-sf", "omp", "-pk", "omp", "2"]``.
+    extra_env : dict, optional
+        Environment variables to set for the run (e.g. ``OMP_NUM_THREADS``).
 
     Returns
     -------
@@ -105,7 +110,7 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
         raise MissingFileError(f"input deck {str(deck)!r} does not exist")
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    cmd = lmp_command(nprocs) + ["-in", str(deck), "-log", log_name, "-nocite"]
+    cmd = lmp_command(nprocs) + ["-in", str(deck), "-log", log_name, "-nocite"] + [str(a) for a in extra_args]
     variables = dict(variables or {})
     if params is not None and "params" not in variables:
         from .params import include_path
@@ -120,7 +125,9 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
 
         bar = tqdm(total=int(total_steps), unit="step", desc=deck.stem, leave=True)
     lines = []
-    proc = subprocess.Popen(cmd, cwd=workdir, env=lammps_environment(), stdout=subprocess.PIPE,
+    env = lammps_environment()
+    env.update({str(k): str(v) for k, v in (extra_env or {}).items()})
+    proc = subprocess.Popen(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, bufsize=1)
     try:
         for line in proc.stdout:
