@@ -32,6 +32,7 @@ set(PFSPH_SOURCES
   lammps-package/pair_pfsph.cpp
   lammps-package/fix_pfsph_density.cpp
   lammps-package/fix_pfsph_dt.cpp
+  lammps-package/fix_pfsph_check.cpp
   lammps-package/pair_pfsph_omp.cpp
   lammps-package/fix_pfsph_density_omp.cpp
   lammps-package/pfsph_register.cpp)

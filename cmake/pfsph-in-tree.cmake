@@ -56,6 +56,7 @@ function(pfsph_in_tree_add)
     ${PFSPH_PACKAGE_DIR}/pair_pfsph.cpp
     ${PFSPH_PACKAGE_DIR}/fix_pfsph_density.cpp
     ${PFSPH_PACKAGE_DIR}/fix_pfsph_dt.cpp
+    ${PFSPH_PACKAGE_DIR}/fix_pfsph_check.cpp
     ${PFSPH_PACKAGE_DIR}/pair_pfsph_omp.cpp
     ${PFSPH_PACKAGE_DIR}/fix_pfsph_density_omp.cpp)
   target_sources(lammps PRIVATE ${_sources})
@@ -74,7 +75,7 @@ function(pfsph_in_tree_add)
   GenerateStyleHeaders(${LAMMPS_STYLE_HEADERS_DIR})
   # the /omp styles are threaded when LAMMPS itself is built with OpenMP
   # (BUILD_OMP, which compiles every source of the lammps target with it)
-  message(STATUS "pfsph: pair pfsph(/omp), fix pfsph/density(/omp), fix pfsph/dt compiled into LAMMPS "
+  message(STATUS "pfsph: pair pfsph(/omp), fix pfsph/density(/omp), fix pfsph/dt, fix pfsph/check compiled into LAMMPS "
     "${_version} (${PFSPH_PACKAGE_DIR})")
 endfunction()
 

@@ -17,6 +17,7 @@
 
 #include "pfsph_plugin_abi.h"
 
+#include "fix_pfsph_check.h"
 #include "fix_pfsph_density.h"
 #include "fix_pfsph_density_omp.h"
 #include "fix_pfsph_dt.h"
@@ -59,6 +60,11 @@ static Fix *create_fix_pfsph_dt(LAMMPS *lmp, int narg, char **arg)
   return new FixPfsphDt(lmp, narg, arg);
 }
 
+static Fix *create_fix_pfsph_check(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixPfsphCheck(lmp, narg, arg);
+}
+
 extern "C" PFSPH_PLUGIN_EXPORT void pfsph_register_styles(void *ptr, void *handle, void *regfunc)
 {
   auto lmp = static_cast<LAMMPS *>(ptr);
@@ -85,6 +91,12 @@ extern "C" PFSPH_PLUGIN_EXPORT void pfsph_register_styles(void *ptr, void *handl
   plugin.name = "pfsph/dt";
   plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/dt (adaptive time step)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_dt;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "pfsph/check";
+  plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/check (run-time failure detectors)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_check;
   (*register_style)(&plugin, lmp);
 
   // the OpenMP variants, found by `-sf omp` as "<style>/omp"; fix pfsph/dt
