@@ -6,7 +6,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.pfsph-installed
 SOURCES := CMakeLists.txt pyproject.toml $(wildcard lammps-package/*.cpp lammps-package/*.h python/pfsph/*.py python/pfsph/*/*.py inputs/*.lmp)
 
-.PHONY: all install demo test bench campaign clean lammps-openmpi test-openmpi
+.PHONY: all install demo test bench campaign clean lammps-openmpi test-openmpi test-openmpi-2021
 
 all: install
 
@@ -36,13 +36,22 @@ campaign: install
 	$(VENV)/bin/pfsph campaign inclined $(SIZE) $(ARGS)
 
 # LAMMPS from Debian's source package built with Open MPI (cached in
-# /var/cache/pfsph by version), pfsph as its plugin and compiled into it
+# /var/cache/pfsph by version), pfsph as its plugin and compiled into it.
+# PFSPH_LAMMPS: 2025 (LAMMPS 4 Feb 2025, Debian 13's source), 2021 (29 Sep 2021,
+# Debian 12's) or both, e.g. make lammps-openmpi PFSPH_LAMMPS="2025 2021"
+PFSPH_LAMMPS ?= 2025
 lammps-openmpi:
-	cluster/build-lammps-openmpi.sh all
+	PFSPH_LAMMPS="$(PFSPH_LAMMPS)" cluster/build-lammps-openmpi.sh all
 
-# core tests against both Open MPI builds, and the plugin version check
+# core tests, the /omp styles' tests and the plugin version check against the
+# plugin and in-tree Open MPI builds of PFSPH_LAMMPS; the 2021 sources compiled
+# -fsyntax-only when 2021 itself is not tested (CI: make test-openmpi)
 test-openmpi: install
-	cluster/test-openmpi.sh
+	PFSPH_LAMMPS="$(PFSPH_LAMMPS)" cluster/test-openmpi.sh
+
+# the same against LAMMPS 29 Sep 2021 (opt-in, not in CI: docs/cluster.md, CI)
+test-openmpi-2021: install
+	PFSPH_LAMMPS=2021 cluster/test-openmpi.sh
 
 clean:
 	rm -rf build $(VENV) .pytest_cache

@@ -11,8 +11,8 @@
 
 set -euo pipefail
 # where cluster/build-lammps-openmpi.sh (or your own build) put LAMMPS and the plugin
-LAMMPS_PREFIX="${LAMMPS_PREFIX:-/var/cache/pfsph/lammps-29Sep2021-openmpi/install}"
-PFSPH_PLUGIN="${PFSPH_PLUGIN:-$HOME/pfsph/build/openmpi-plugin/pfsphplugin.so}"
+LAMMPS_PREFIX="${LAMMPS_PREFIX:-/var/cache/pfsph/lammps-4Feb2025-openmpi/install}"
+PFSPH_PLUGIN="${PFSPH_PLUGIN:-$HOME/pfsph/build/openmpi-plugin-4Feb2025/pfsphplugin.so}"
 DECK="${DECK:-inputs/drop_balance.lmp}"
 
 # module load openmpi          # on a cluster: the Open MPI LAMMPS was built with

@@ -10,9 +10,14 @@
 # pfsph style headers (PairStyle / FixStyle blocks) are registered with
 # LAMMPS's own RegisterStyles() / GenerateStyleHeaders(), which rewrite
 # style_pair.h and style_fix.h in the build tree.  Those two functions are
-# LAMMPS-internal; tested with LAMMPS 29 Sep 2021 (Debian 12's source package).
+# LAMMPS-internal; tested with LAMMPS 4 Feb 2025 (Debian 13's source package)
+# and 29 Sep 2021 (Debian 12's).
+#
+# The /omp styles (pair pfsph/omp, fix pfsph/density/omp) need LAMMPS's
+# OPENMP package (-DPKG_OPENMP=on: `package omp`, `-sf omp`), which needs
+# -DBUILD_OMP=on; BUILD_OMP also compiles the pfsph sources with OpenMP.
 
-set(PFSPH_IN_TREE_TESTED "29 Sep 2021")
+set(PFSPH_IN_TREE_TESTED "4 Feb 2025 and 29 Sep 2021")
 
 if(NOT PROJECT_NAME STREQUAL "lammps")
   message(FATAL_ERROR "pfsph-in-tree.cmake is meant for LAMMPS's CMake build "
@@ -74,7 +79,15 @@ function(pfsph_in_tree_add)
   RegisterStyles(${PFSPH_PACKAGE_DIR})
   GenerateStyleHeaders(${LAMMPS_STYLE_HEADERS_DIR})
   # the /omp styles are threaded when LAMMPS itself is built with OpenMP
-  # (BUILD_OMP, which compiles every source of the lammps target with it)
+  # (BUILD_OMP, which compiles every source of the lammps target with it),
+  # and usable only with the OPENMP package, which provides `package omp`
+  if(NOT BUILD_OMP)
+    message(STATUS "pfsph: BUILD_OMP is off: pair pfsph/omp and fix pfsph/density/omp run on one thread")
+  endif()
+  if(NOT PKG_OPENMP)
+    message(STATUS "pfsph: PKG_OPENMP is off: no `package omp` / -sf omp, so the /omp styles "
+      "cannot be used (the plain styles can); -DPKG_OPENMP=on -DBUILD_OMP=on for them")
+  endif()
   message(STATUS "pfsph: pair pfsph(/omp), fix pfsph/density(/omp), fix pfsph/dt, fix pfsph/check compiled into LAMMPS "
     "${_version} (${PFSPH_PACKAGE_DIR})")
 endfunction()

@@ -14,9 +14,10 @@
    pfsph is built against.  PFSPH_LAMMPS_VERSION_NUMBER (YYYYMMDD) comes
    from the build (CMakeLists.txt or cmake/pfsph-in-tree.cmake).
 
-   Tested: 22 Jul 2025 (the PyPI wheel) and 29 Sep 2021 (Debian 12's
-   `lammps` source package).  Versions before 2 Aug 2023 take the older
-   spelling; versions between 29 Sep 2021 and 2 Aug 2023 are untested.
+   Tested: 22 Jul 2025 (the PyPI wheel), 4 Feb 2025 (Debian 13's `lammps`
+   source package, with Open MPI, plugin and in-tree) and 29 Sep 2021
+   (Debian 12's).  Versions before 2 Aug 2023 take the older spelling;
+   versions between 29 Sep 2021 and 2 Aug 2023 are untested.
 ------------------------------------------------------------------------- */
 
 #ifndef PFSPH_LAMMPS_COMPAT_H
