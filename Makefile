@@ -6,7 +6,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.pfsph-installed
 SOURCES := CMakeLists.txt pyproject.toml $(wildcard lammps-package/*.cpp lammps-package/*.h python/pfsph/*.py python/pfsph/*/*.py inputs/*.lmp)
 
-.PHONY: all install demo test bench campaign clean lammps-openmpi test-openmpi test-openmpi-2021
+.PHONY: all install demo test bench campaign figures clean lammps-openmpi test-openmpi test-openmpi-2021
 
 all: install
 
@@ -34,6 +34,11 @@ bench: install
 SIZE ?= smoke
 campaign: install
 	$(VENV)/bin/pfsph campaign inclined $(SIZE) $(ARGS)
+
+# the speed-against-accuracy charts and results/convergence/summary.csv, redrawn from the committed
+# results/*.csv alone (runs nothing; docs/convergence.md)
+figures: install
+	$(VENV)/bin/pfsph plot convergence
 
 # LAMMPS from Debian's source package built with Open MPI (cached in
 # /var/cache/pfsph by version), pfsph as its plugin and compiled into it.

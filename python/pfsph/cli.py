@@ -16,6 +16,8 @@ Examples
     pfsph bench --cells 8 --ranks 1
     pfsph campaign status results/
     pfsph campaign run contact-angle --list
+    pfsph campaign classify runs/x/log.lammps --exit-code 0   # stable, inaccurate or failed, and why
+    pfsph plot convergence                # error against cost from results/*.csv (make figures)
 
 Results are printed as JSON (or written with ``--json``); ``--csv`` writes one
 row per frame.  Bad input ends with ``error: ...`` and exit status 2: the
@@ -335,6 +337,54 @@ def _cmd_plot_drop(args):
     _emit(args, {"figure": args.out, "frame": int(u.trajectory.ts.frame)})
 
 
+def _cmd_plot_convergence(args):
+    from . import speed_accuracy
+
+    results = Path(args.results)
+    report = speed_accuracy.build(results)
+    written = speed_accuracy.write_outputs(report, Path(args.out) if args.out else results / "convergence")
+    _emit(args, {"written": [str(p) for p in written], "sequences": len(report),
+                 "asymptotic": [f"{r.series.quantity} / {r.series.knob} / {r.series.title}: "
+                                f"p = {r.extrapolation.order:.3g}, Q_inf = {r.extrapolation.q_inf:.4g} "
+                                f"+- {r.extrapolation.q_inf_err:.2g}" for r in report if r.extrapolation.asymptotic],
+                 "no_sequence": [q for q, _ in speed_accuracy.MISSING]})
+
+
+def _cmd_plot_stability(args):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .campaign import ResultsTable
+    from .figures import plot_stability_map
+
+    path = Path(args.table)
+    if not path.is_file():
+        raise MissingFileError(f"results table {str(path)!r} does not exist")
+    rows = ResultsTable(path).rows()
+    for key in (args.x, args.y, args.column):
+        if rows and key not in rows[0]:
+            raise UsageError(f"{path} has no column {key!r}: its columns are {', '.join(rows[0])}")
+    rows = [r for r in rows if r.get(args.column)]
+    if not rows:
+        raise ParameterError(f"{path} has no row with a {args.column!r} value (classify the runs first: "
+                             "pfsph campaign classify)")
+    try:
+        x = [float(r[args.x]) for r in rows]
+        y = [float(r[args.y]) for r in rows]
+    except ValueError as exc:
+        raise ParameterError(f"{path}: the columns {args.x!r} and {args.y!r} must be numbers ({exc})") from None
+    try:
+        fig = plot_stability_map(x, y, [r[args.column] for r in rows], args.x, args.y, logx=args.logx,
+                                 logy=args.logy)
+    except ValueError as exc:
+        raise ParameterError(f"{path}: {exc}") from None
+    fig.savefig(args.out, dpi=130)
+    counts = {}
+    for r in rows:
+        counts[r[args.column]] = counts.get(r[args.column], 0) + 1
+    _emit(args, {"figure": args.out, "runs": len(rows), "classes": counts})
+
+
 # ----------------------------------------------------------------------------- params, demo, bench
 
 def _cmd_params(args):
@@ -381,6 +431,16 @@ def _cmd_campaign_status(args):
         print(f"{line[0]:<{widths[0]}}  {line[1]:>{widths[1]}}  {line[2]:<{widths[2]}}  "
               f"{line[3]:>{widths[3]}}  {line[4]:>{widths[4]}}".rstrip())
     return 0
+
+
+def _cmd_campaign_classify(args):
+    from .stability import CHECK_WARNING, classify_run
+
+    verdict = classify_run(args.logs, exit_code=args.exit_code, quantity=args.quantity, reference=args.reference,
+                           tolerance=args.tolerance, relative=args.relative, expected_steps=args.expected_steps,
+                           inaccurate_warnings=(CHECK_WARNING, *args.inaccurate_warning))
+    _emit(args, {"logs": args.logs, "status": verdict.status, "reasons": list(verdict.reasons),
+                 "notes": list(verdict.notes), "last_step": verdict.last_step})
 
 
 def _status_counts(status):
@@ -716,6 +776,24 @@ def build_parser():
     q.add_argument("--out", required=True, help="image file (png, pdf, svg)")
     q.add_argument("--json", help="write the summary here instead of printing it")
     q.set_defaults(func=_cmd_plot_drop)
+    q = ps.add_parser("convergence", help="error against cost of every sequence of runs in results/, from the CSV "
+                                          "tables only (docs/convergence.md)",
+                      epilog="Writes OUT/summary.csv and OUT/figures/convergence_<quantity>.png; runs nothing.")
+    q.add_argument("--results", default="results", help="the results folder (default results)")
+    q.add_argument("--out", help="output folder (default RESULTS/convergence)")
+    q.add_argument("--json", help="write the summary here instead of printing it")
+    q.set_defaults(func=_cmd_plot_convergence)
+    q = ps.add_parser("stability", help="stability map: the runs of a results table in a plane of two knobs, one "
+                                        "colour per class (docs/stability.md)")
+    q.add_argument("table", help="results table (CSV) with a class column (pfsph campaign classify)")
+    q.add_argument("--x", required=True, help="column of the horizontal knob")
+    q.add_argument("--y", required=True, help="column of the vertical knob")
+    q.add_argument("--column", default="stability", help="column of the class (default stability)")
+    q.add_argument("--logx", action="store_true", help="logarithmic x axis")
+    q.add_argument("--logy", action="store_true", help="logarithmic y axis")
+    q.add_argument("--out", required=True, help="image file (png, pdf, svg)")
+    q.add_argument("--json", help="write the summary here instead of printing it")
+    q.set_defaults(func=_cmd_plot_stability)
 
     _add_passthrough(sub, "params", "print the model's parameter sets (--write DIR: the deck include files)",
                      _cmd_params)
@@ -738,6 +816,22 @@ def build_parser():
                    help="driver name, e.g. contact-angle or contact_angle; without one: list the drivers")
     q.add_argument("args", nargs=argparse.REMAINDER, help="the driver's own arguments (e.g. --list, --only NAME)")
     q.set_defaults(func=_cmd_campaign_run)
+    q = cs.add_parser("classify", help="classify a run from its LAMMPS log(s): stable, inaccurate or failed, and why "
+                                       "(docs/stability.md)",
+                      epilog="Example: pfsph campaign classify runs/x/log.lammps --exit-code 0 --quantity 63.9 "
+                             "--reference 64.3 --tolerance 5")
+    q.add_argument("logs", nargs="+", metavar="LOG", help="the run's logs, in the order they were written")
+    q.add_argument("--exit-code", type=int, help="exit status of the run (non-zero: failed)")
+    q.add_argument("--quantity", type=float, help="the measured value")
+    q.add_argument("--reference", type=float, help="the value it should have")
+    q.add_argument("--tolerance", type=float, help="largest acceptable |quantity - reference|")
+    q.add_argument("--relative", action="store_true", help="the tolerance is a fraction of |reference|")
+    q.add_argument("--expected-steps", type=int, help="the last step the run should reach")
+    q.add_argument("--inaccurate-warning", action="append", default=[], metavar="REGEX",
+                   help="a WARNING line matching REGEX also makes the run inaccurate (repeatable; fix pfsph/check's "
+                        "always do)")
+    q.add_argument("--json", help="write the verdict here instead of printing it")
+    q.set_defaults(func=_cmd_campaign_classify)
     q = cs.add_parser("estimate", help="core-hours of the section-4 campaigns (workflow/) of a size, before running them",
                       epilog="Example: pfsph campaign estimate --size paper. The grids are config/config.yaml's.")
     q.add_argument("--size", default="all", help="smoke, laptop, paper or all (default all)")

@@ -161,3 +161,89 @@ def plot_surface_tension(radii, pressures, fit=None, ax=None):
         xs = np.linspace(0, inv.max() * 1.05, 50)
         curve = (xs, 2 * fit["sigma"] * xs + fit["intercept"], f"sigma = {fit['sigma']:.3g}")
     return _points_and_curve(ax, inv, pressures, curve, "1/R (1/h)", "Delta P")
+
+
+def plot_error_cost(cost, error, labels=None, front=None, default=None, label=None, estimated=(), color=None,
+                    ax=None):
+    """Error against cost of one sequence of runs, log-log, with its Pareto front.
+
+    Parameters
+    ----------
+    cost, error : array_like
+        Cost (core-seconds) and error bound of each run, in the order of the knob; NaN errors are not drawn.
+    labels : sequence of str, optional
+        The setting of each run ("R = 2 h"), written beside its point.
+    front : sequence of int, optional
+        Indices of the Pareto front (:func:`pfsph.convergence.pareto_front`), drawn as a solid line.
+    default : int, optional
+        Index of the default setting, marked with a star.
+    label : str, optional
+        Legend entry of the sequence.
+    estimated : sequence of int, optional
+        Runs whose error is an estimate, not a difference (the finest run of a sequence without an
+        asymptotic order): open markers.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, ax = _axes(ax)
+    cost = np.asarray(cost, dtype=float)
+    error = np.asarray(error, dtype=float)
+    line, = ax.plot(cost, error, ":", color=color, lw=0.8)
+    color = line.get_color()
+    filled = [k for k in range(len(cost)) if k not in set(estimated)]
+    ax.plot(cost[filled], error[filled], "o", color=color, ms=5, label=label)
+    if len(estimated):
+        ax.plot(cost[list(estimated)], error[list(estimated)], "o", mfc="none", color=color, ms=6)
+    if front:
+        ax.plot(cost[list(front)], error[list(front)], "-", color=color, lw=1.6, alpha=0.6)
+    if default is not None and np.isfinite(error[default]):
+        ax.plot([cost[default]], [error[default]], "*", color=color, mec="k", ms=13, zorder=5)
+    for k, text in enumerate(labels or []):
+        if np.isfinite(error[k]) and np.isfinite(cost[k]):
+            ax.annotate(text, (cost[k], error[k]), xytext=(3, 3), textcoords="offset points", fontsize=5,
+                        color=color)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    return fig
+
+
+#: colour of each class of the stability map (pfsph.stability)
+STABILITY_COLORS = {"stable": "tab:green", "inaccurate": "tab:orange", "failed": "tab:red"}
+
+
+def plot_stability_map(x, y, status, xlabel, ylabel, ax=None, logx=False, logy=False):
+    """The stability map: one point per run in a plane of two knobs, one colour per class.
+
+    Parameters
+    ----------
+    x, y : array_like
+        The two knobs of each run.
+    status : sequence of str
+        ``stable``, ``inaccurate`` or ``failed`` (:func:`pfsph.stability.classify_run`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, ax = _axes(ax)
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    status = np.asarray(status, dtype=object)
+    unknown = sorted(set(status.tolist()) - set(STABILITY_COLORS))
+    if unknown:
+        raise ValueError(f"unknown stability classes {unknown}: use {', '.join(STABILITY_COLORS)}")
+    for cls, colour in STABILITY_COLORS.items():
+        sel = status == cls
+        if sel.any():
+            ax.scatter(x[sel], y[sel], c=colour, s=40, marker={"failed": "X"}.get(cls, "o"),
+                       label=f"{cls} ({int(sel.sum())})", edgecolors="k", linewidths=0.4)
+    if logx:
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=7)
+    return fig
