@@ -14,6 +14,7 @@ Modules, one per measurement:
 * :mod:`~pfsph.analysis.sliding` -- sliding drops: velocity plateau, Ca, Bo sin(alpha), Re, footprint, trail
 * :mod:`~pfsph.analysis.dimensionless` -- Bo, Bo', Ca, Re, capillary length, scaling fits
 * :mod:`~pfsph.analysis.critical` -- critical drops (section 4.1): contact-line onsets, theta_max/theta_min, Bo'
+* :mod:`~pfsph.analysis.structure` -- fluid at rest: g(r), Steinhardt q4/q6, mean-square displacement
 
 and beneath them :mod:`~pfsph.analysis.drop` (main drop, clusters, periodic images, wall level),
 :mod:`~pfsph.analysis.base` (the shared ``DropAnalysis``) and :mod:`~pfsph.analysis.synthetic`
@@ -25,7 +26,7 @@ Submodules are imported on first use so that ``import pfsph.analysis`` is cheap.
 import importlib
 
 _SUBMODULES = ("contact_angle", "kinematics", "film", "surface_tension", "dimensionless", "critical", "sliding",
-               "drop", "base", "synthetic")
+               "structure", "drop", "base", "synthetic")
 
 
 def __getattr__(name):
