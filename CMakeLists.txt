@@ -33,6 +33,7 @@ set(PFSPH_SOURCES
   lammps-package/fix_pfsph_density.cpp
   lammps-package/fix_pfsph_dt.cpp
   lammps-package/fix_pfsph_check.cpp
+  lammps-package/fix_pfsph_wall_active.cpp
   lammps-package/pair_pfsph_omp.cpp
   lammps-package/fix_pfsph_density_omp.cpp
   lammps-package/pfsph_register.cpp)

@@ -62,6 +62,7 @@ function(pfsph_in_tree_add)
     ${PFSPH_PACKAGE_DIR}/fix_pfsph_density.cpp
     ${PFSPH_PACKAGE_DIR}/fix_pfsph_dt.cpp
     ${PFSPH_PACKAGE_DIR}/fix_pfsph_check.cpp
+    ${PFSPH_PACKAGE_DIR}/fix_pfsph_wall_active.cpp
     ${PFSPH_PACKAGE_DIR}/pair_pfsph_omp.cpp
     ${PFSPH_PACKAGE_DIR}/fix_pfsph_density_omp.cpp)
   target_sources(lammps PRIVATE ${_sources})
@@ -88,7 +89,7 @@ function(pfsph_in_tree_add)
     message(STATUS "pfsph: PKG_OPENMP is off: no `package omp` / -sf omp, so the /omp styles "
       "cannot be used (the plain styles can); -DPKG_OPENMP=on -DBUILD_OMP=on for them")
   endif()
-  message(STATUS "pfsph: pair pfsph(/omp), fix pfsph/density(/omp), fix pfsph/dt, fix pfsph/check compiled into LAMMPS "
+  message(STATUS "pfsph: pair pfsph(/omp), fix pfsph/density(/omp), fix pfsph/dt, fix pfsph/check, fix pfsph/wall/active compiled into LAMMPS "
     "${_version} (${PFSPH_PACKAGE_DIR})")
 endfunction()
 

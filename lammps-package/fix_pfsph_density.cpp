@@ -164,14 +164,20 @@ FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
   thermo_energy = 0;    // the EOS energy joins pe only with fix_modify energy yes
   comm_forward = 2;
   comm_reverse = 1;
+  maxexchange = 2;
 
-  grow_fields();
+  // the fields travel with their atoms (sort, exchange, atom_modify first): atoms
+  // without neighbour lists (fix pfsph/wall/active) keep theirs between rebuilds
+  grow_fields(atom->nmax);
+  atom->add_callback(Atom::GROW);
 }
 
 /* ---------------------------------------------------------------------- */
 
 FixPfsphDensity::~FixPfsphDensity()
 {
+  // fixes deleted when LAMMPS is: unregister while the fix is still known
+  if (modify->nfix) atom->delete_callback(id, Atom::GROW);
   memory->destroy(fields);
   memory->destroy(inv_rho);
   memory->destroy(p_rho2);
@@ -236,6 +242,7 @@ void FixPfsphDensity::setup_pre_force(int vflag)
 {
   check_group_coverage();
   pre_force(vflag);
+  if (nlisted() < atom->nlocal) set_unlisted(true);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -249,10 +256,52 @@ void FixPfsphDensity::min_pre_force(int vflag)
 
 void FixPfsphDensity::pre_force(int)
 {
-  if (atom->nmax > nmax) grow_fields();
+  if (atom->nmax > nmax) grow_fields(atom->nmax);
   compute_density();
   compute_pressure();
+  // on a rebuild, atoms may have left the lists
+  if (nlisted() < atom->nlocal && neighbor->ago == 0) set_unlisted(false);
   PFSPH::forward_comm(comm, this);
+}
+
+/* ----------------------------------------------------------------------
+   owned atoms that have neighbour lists: with 'neigh_modify include' (the
+   wall economy of fix pfsph/wall/active) only the first atom->nfirst; the
+   per-step loops run over these only
+------------------------------------------------------------------------- */
+
+int FixPfsphDensity::nlisted() const
+{
+  return neighbor->includegroup ? atom->nfirst : atom->nlocal;
+}
+
+/* ----------------------------------------------------------------------
+   owned atoms nlisted()..nlocal, which have no neighbour lists: atoms of
+   the constant group hold its density and pressure (all: set them; else
+   they carry them since they were last listed or set), any other atom
+   gets density 0, not computed (skipped by compute_scalar() and fix
+   pfsph/dt)
+------------------------------------------------------------------------- */
+
+void FixPfsphDensity::set_unlisted(bool all)
+{
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double p_constant = constant_groupbit ? eos.pressure(constant_rho) : 0.0;
+  // the values compute_pressure() gives the constant density
+  const double inv_constant = constant_groupbit ? 1.0 / constant_rho : 0.0;
+  const double p_rho2_constant = p_constant * inv_constant * inv_constant;
+  for (int i = nlisted(); i < nlocal; i++) {
+    if (mask[i] & constant_groupbit) {
+      if (!all) continue;
+      fields[i][0] = constant_rho;
+      fields[i][1] = p_constant;
+      inv_rho[i] = inv_constant;
+      p_rho2[i] = p_rho2_constant;
+    } else {
+      fields[i][0] = fields[i][1] = inv_rho[i] = p_rho2[i] = 0.0;
+    }
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -286,13 +335,14 @@ void FixPfsphDensity::compute_density()
   const double *mass = atom->mass;
   const double *rmass = atom->rmass;
   const int nlocal = atom->nlocal;
+  const int nlist = nlisted();
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   const double w0 = kernel.value(0.0);
 
   // fields is one contiguous block: rho of atom i is rho[2*i]
   double *const rho = &fields[0][0];
-  for (int i = 0; i < nlocal; i++) rho[2 * i] = (rmass ? rmass[i] : mass[type[i]]) * w0;
+  for (int i = 0; i < nlist; i++) rho[2 * i] = (rmass ? rmass[i] : mass[type[i]]) * w0;
   for (int i = nlocal; i < nall; i++) rho[2 * i] = 0.0;
 
   // half neighbour list: each pair once, ghost sums sent home below
@@ -304,7 +354,7 @@ void FixPfsphDensity::compute_density()
 
   if (constant_groupbit) {
     const int *mask = atom->mask;
-    for (int i = 0; i < nlocal; i++)
+    for (int i = 0; i < nlist; i++)
       if (mask[i] & constant_groupbit) fields[i][0] = constant_rho;
   }
 }
@@ -323,12 +373,12 @@ void FixPfsphDensity::sum_density()
 
 void FixPfsphDensity::compute_pressure()
 {
-  const int nlocal = atom->nlocal;
+  const int nlist = nlisted();
   const tagint *tag = atom->tag;
   tagint bad = MAXTAGINT;
   double bad_rho = 0.0;
 
-  for (int i = 0; i < nlocal; i++) {
+  for (int i = 0; i < nlist; i++) {
     const double rho = fields[i][0];
     if (eos.singular(rho) && tag[i] < bad) {
       bad = tag[i];
@@ -362,8 +412,10 @@ double FixPfsphDensity::compute_scalar()
   const double *mass = atom->mass;
   const double *rmass = atom->rmass;
   double energy = 0.0;
+  // density 0: an atom without lists (fix pfsph/wall/active) and not of the constant group
   for (int i = 0; i < nlocal; i++)
-    energy += (rmass ? rmass[i] : mass[type[i]]) * eos.internal_energy(fields[i][0]);
+    if (fields[i][0] > 0.0)
+      energy += (rmass ? rmass[i] : mass[type[i]]) * eos.internal_energy(fields[i][0]);
   double energy_all = 0.0;
   MPI_Allreduce(&energy, &energy_all, 1, MPI_DOUBLE, MPI_SUM, world);
   return energy_all;
@@ -414,15 +466,49 @@ void FixPfsphDensity::unpack_reverse_comm(int n, int *list, double *buf)
 
 /* ---------------------------------------------------------------------- */
 
-void FixPfsphDensity::grow_fields()
+void FixPfsphDensity::grow_fields(int n)
 {
+  if (n <= nmax) return;
   const int old = nmax;
-  nmax = atom->nmax;
+  nmax = n;
   memory->grow(fields, nmax, 2, "pfsph/density:fields");
   memory->grow(inv_rho, nmax, "pfsph/density:inv_rho");
   memory->grow(p_rho2, nmax, "pfsph/density:p_rho2");
   for (int i = old; i < nmax; i++) fields[i][0] = fields[i][1] = inv_rho[i] = p_rho2[i] = 0.0;
   array_atom = fields;
+}
+
+/* ----------------------------------------------------------------------
+   per-atom callbacks: the fields move with their atoms
+------------------------------------------------------------------------- */
+
+void FixPfsphDensity::grow_arrays(int n)
+{
+  grow_fields(n);
+}
+
+void FixPfsphDensity::copy_arrays(int i, int j, int)
+{
+  fields[j][0] = fields[i][0];
+  fields[j][1] = fields[i][1];
+  inv_rho[j] = inv_rho[i];
+  p_rho2[j] = p_rho2[i];
+}
+
+int FixPfsphDensity::pack_exchange(int i, double *buf)
+{
+  buf[0] = fields[i][0];
+  buf[1] = fields[i][1];
+  return 2;
+}
+
+int FixPfsphDensity::unpack_exchange(int nlocal, double *buf)
+{
+  fields[nlocal][0] = buf[0];
+  fields[nlocal][1] = buf[1];
+  if (fields[nlocal][0] > 0.0) set_derived(nlocal);
+  else inv_rho[nlocal] = p_rho2[nlocal] = 0.0;
+  return 2;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -62,6 +62,10 @@ class FixPfsphDensity : public Fix {
   void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
   double memory_usage() override;
 
   // per-atom state, local and ghost atoms: fields[i][0] = rho, fields[i][1] = P
@@ -71,6 +75,8 @@ class FixPfsphDensity : public Fix {
   PfsphEquationOfState eos;
 
   double sound_speed_sq(double rho) const { return eos.sound_speed_sq(rho); }
+  // group bit of the atoms with a constant density (0: none)
+  int constant_bit() const { return constant_groupbit; }
   // every fix pfsph/density or pfsph/density/omp
   static std::vector<FixPfsphDensity *> find(class Modify *);
 
@@ -83,7 +89,9 @@ class FixPfsphDensity : public Fix {
   class NeighList *list;
   class PairPfsph *list_owner;    // pair whose list is used (LAMMPS before 2 Aug 2023)
 
-  void grow_fields();
+  void grow_fields(int n);
+  int nlisted() const;    // owned atoms with neighbour lists: the first nlisted()
+  void set_unlisted(bool all);
   void set_derived(int i)
   {
     inv_rho[i] = 1.0 / fields[i][0];

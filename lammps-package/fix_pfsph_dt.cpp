@@ -28,6 +28,7 @@
 #include "error.h"
 #include "force.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "output.h"
 #include "update.h"
 
@@ -121,7 +122,9 @@ void FixPfsphDt::choose_timestep()
   const double *mass = atom->mass;
   const double *rmass = atom->rmass;
   double **fields = density->fields;
-  const int nlocal = atom->nlocal;
+  // with 'neigh_modify include' (fix pfsph/wall/active) only the first
+  // atom->nfirst owned atoms have neighbours, densities and pair forces
+  const int nlocal = neighbor->includegroup ? atom->nfirst : atom->nlocal;
 
   // maxima of |v|^2, |a|^2, c^2 and -rho (for the smallest density)
   // read every step: fix adapt may change mu during a run
@@ -129,7 +132,8 @@ void FixPfsphDt::choose_timestep()
 
   double local[4] = {0.0, 0.0, 0.0, -UNBOUNDED};
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+    // density 0: a wall atom without lists (fix pfsph/wall/active), not computed
+    if (!(mask[i] & groupbit) || !(fields[i][0] > 0.0)) continue;
     const double m = rmass ? rmass[i] : mass[type[i]];
     const double vsq = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
     const double fsq = f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2];

@@ -21,6 +21,7 @@
 #include "fix_pfsph_density.h"
 #include "fix_pfsph_density_omp.h"
 #include "fix_pfsph_dt.h"
+#include "fix_pfsph_wall_active.h"
 #include "pair_pfsph.h"
 #include "pair_pfsph_omp.h"
 
@@ -65,6 +66,11 @@ static Fix *create_fix_pfsph_check(LAMMPS *lmp, int narg, char **arg)
   return new FixPfsphCheck(lmp, narg, arg);
 }
 
+static Fix *create_fix_pfsph_wall_active(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixPfsphWallActive(lmp, narg, arg);
+}
+
 extern "C" PFSPH_PLUGIN_EXPORT void pfsph_register_styles(void *ptr, void *handle, void *regfunc)
 {
   auto lmp = static_cast<LAMMPS *>(ptr);
@@ -97,6 +103,12 @@ extern "C" PFSPH_PLUGIN_EXPORT void pfsph_register_styles(void *ptr, void *handl
   plugin.name = "pfsph/check";
   plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/check (run-time failure detectors)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_check;
+  (*register_style)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "pfsph/wall/active";
+  plugin.info = "pfsph " PFSPH_VERSION " fix pfsph/wall/active (wall economy: only wall near fluid is listed)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_pfsph_wall_active;
   (*register_style)(&plugin, lmp);
 
   // the OpenMP variants, found by `-sf omp` as "<style>/omp"; fix pfsph/dt
