@@ -364,6 +364,16 @@ def _cmd_plot_stability(args):
     for key in (args.x, args.y, args.column):
         if rows and key not in rows[0]:
             raise UsageError(f"{path} has no column {key!r}: its columns are {', '.join(rows[0])}")
+    where = []
+    for cond in args.where:
+        key, sep, value = cond.partition("=")
+        if not sep or not key:
+            raise UsageError(f"--where takes COLUMN=VALUE, got {cond!r}")
+        if rows and key not in rows[0]:
+            raise UsageError(f"{path} has no column {key!r} (--where {cond}): its columns are {', '.join(rows[0])}")
+        where.append((key, value))
+    if where:  # a row is drawn when it matches any of them
+        rows = [r for r in rows if any(r.get(k) == v for k, v in where)]
     rows = [r for r in rows if r.get(args.column)]
     if not rows:
         raise ParameterError(f"{path} has no row with a {args.column!r} value (classify the runs first: "
@@ -378,6 +388,8 @@ def _cmd_plot_stability(args):
                                  logy=args.logy)
     except ValueError as exc:
         raise ParameterError(f"{path}: {exc}") from None
+    if args.title:
+        fig.axes[0].set_title(args.title, fontsize=9)
     fig.savefig(args.out, dpi=130)
     counts = {}
     for r in rows:
@@ -791,6 +803,9 @@ def build_parser():
     q.add_argument("--column", default="stability", help="column of the class (default stability)")
     q.add_argument("--logx", action="store_true", help="logarithmic x axis")
     q.add_argument("--logy", action="store_true", help="logarithmic y axis")
+    q.add_argument("--where", action="append", default=[], metavar="COLUMN=VALUE",
+                   help="draw only the rows whose COLUMN is VALUE (repeatable: a row matching any of them is drawn)")
+    q.add_argument("--title", help="title of the figure")
     q.add_argument("--out", required=True, help="image file (png, pdf, svg)")
     q.add_argument("--json", help="write the summary here instead of printing it")
     q.set_defaults(func=_cmd_plot_stability)
