@@ -39,6 +39,7 @@ campaign: install
 # results/*.csv alone (runs nothing; docs/convergence.md)
 figures: install
 	$(VENV)/bin/pfsph plot convergence
+	$(PY) calibration/stability_map.py laptop --figures
 
 # LAMMPS from Debian's source package built with Open MPI (cached in
 # /var/cache/pfsph by version), pfsph as its plugin and compiled into it.

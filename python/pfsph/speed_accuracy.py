@@ -88,8 +88,8 @@ MISSING = (
     ("ca_sliding", "the sliding drops (inclined/sliding_laptop.csv) are all R = 2 h"),
     ("critical_theta_min_max", "the critical drops (inclined/critical_laptop.csv) have R = 2, 2.5, 3 h at one g, so "
                                "Bo' changes with R: a physics axis of Fig. 7, not a resolution sequence at fixed Bo"),
-    ("dt_factors", "no run varies the factors of fix pfsph/dt (the decks set only dtmax; the factors are not "
-                   "-var parameters)"),
+    ("dt_factors", "no convergence run varies the factors of fix pfsph/dt yet (the sessile deck takes them as "
+                   "-var cv ca cmu cs; the stability map varies them up to failure)"),
 )
 #: the stationarity tolerance of the held stages whose rows predate the tol column (calibration/contact_angle.py
 #: DEFAULTS: 0.005 h per chunk)
