@@ -21,13 +21,17 @@ Two more tables come from the same deck, interleaved and repeated the same way:
   speed-up of each against 1 x 1 within a round;
 * **sizes**: the cost of one particle-step (ns, on one rank) from 2,048 to
   1,048,576 particles (8 to 64 fcc cells a side), relative to the cheapest size,
-  and the memory per particle that LAMMPS reports for the run.
+  and the memory per particle that LAMMPS reports for the run;
+* **wall**: the wall-share table of :mod:`pfsph.bench_wall`: drops of the paper's
+  sizes on its 128 x 64 h wall with and without ``fix pfsph/wall/active``, and a
+  wall-area sweep, against the free drop (about 15 min; its CSV goes to a
+  temporary folder, ``python -m pfsph.bench_wall --csv ...`` keeps it).
 
 The last lines compare the measured numbers with the project's targets
 (docs/performance.md).
 
     pfsph bench [--cells 16] [--steps 300] [--ranks 1 2] [--repeats 3]
-                [--tables models hybrid sizes] [--sizes 8 16 32 64] [--json out.json]
+                [--tables models hybrid sizes wall] [--sizes 8 16 32 64] [--json out.json]
 
 (or ``python -m pfsph.bench``).  Nothing is asserted: this is a measurement.
 """
@@ -61,7 +65,7 @@ MODELS = {
 LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 MEMORY_RE = re.compile(r"Per MPI rank memory allocation \(min/avg/max\) = [0-9.eE+-]+ \| ([0-9.eE+-]+) \|")
 #: the tables the benchmark can print
-TABLES = ("models", "hybrid", "sizes")
+TABLES = ("models", "hybrid", "sizes", "wall")
 #: MPI ranks x OpenMP threads of the hybrid table
 HYBRID = ((1, 1), (2, 1), (1, 2))
 #: particle-steps of one run at the default size (16 cells, 300 steps); the sizes table keeps it
@@ -321,6 +325,12 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench") -> 
                 mem = f"{v['bytes_per_particle']:.0f}" if v["bytes_per_particle"] else "-"
                 print(f"| {n} | {v['ns_per_particle_step']:.0f} | {v['relative']:.2f} | {mem} |")
             doc["sizes"] = [{"particles": n, **v} for n, v in sizes.items()]
+
+        if "wall" in args.tables:
+            from . import bench_wall
+
+            print("\nwall: the wall's share of a step, with and without fix pfsph/wall/active (pfsph.bench_wall)")
+            bench_wall.main(["--repeats", str(args.repeats), "--csv", str(Path(tmp) / "wall_economy.csv")])
 
     print(f"\nLAMMPS {version or '?'} (PyPI wheel, MPICH); pfsph plugin built for this CPU (-DPFSPH_NATIVE=ON)")
     rows = targets(summary, hybrid, sizes)
