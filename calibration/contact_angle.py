@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
+from pfsph.dumpio import data_atom_count
 
 PATHS = CampaignPaths.beside(__file__)
 
@@ -195,12 +196,7 @@ def run_case(name: str) -> None:
         except Exception as exc:
             status = f"failed: {exc}"
             log = ""
-    particles = 0
-    with open(data, encoding="ascii") as fh:
-        for line in fh:
-            if line.strip().endswith("atoms"):
-                particles = int(line.split()[0])
-                break
+    particles = data_atom_count(data)
     g = ""
     chunks = {}
     for line in log.splitlines():

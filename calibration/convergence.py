@@ -37,6 +37,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # contact_angle.py bes
 from contact_angle import analyze_stage, make_scene  # noqa: E402
 
 from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores  # noqa: E402
+from pfsph.dumpio import data_atom_count  # noqa: E402
 from pfsph.errors import UsageError  # noqa: E402
 from pfsph.run import LammpsRunError  # noqa: E402
 from pfsph.stability import classify_run  # noqa: E402
@@ -92,12 +93,7 @@ def run_one(size: str, name: str, radius: float, s_sf: float, hold: int, chunks:
             output = run_deck(deck, work, variables=variables).output
         except LammpsRunError as exc:
             exit_code, output = 1, str(exc)
-    particles = 0
-    with open(data, encoding="ascii") as fh:
-        for line in fh:
-            if line.strip().endswith("atoms"):
-                particles = int(line.split()[0])
-                break
+    particles = data_atom_count(data)
     steps = None
     for line in output.splitlines():
         if line.startswith("STAGE END"):  # "STAGE END s_sf = 0.06: step 9300, z_cm = ..."

@@ -57,6 +57,7 @@ from contact_angle import analyze_stage, make_scene  # noqa: E402
 
 from pfsph import params  # noqa: E402
 from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores  # noqa: E402
+from pfsph.dumpio import data_atom_count  # noqa: E402
 from pfsph.errors import UsageError  # noqa: E402
 from pfsph.run import LammpsRunError  # noqa: E402
 from pfsph.stability import FAILED, INACCURATE, STABLE, Verdict, classify_run, scan_log, scan_log_text  # noqa: E402
@@ -224,12 +225,7 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None) -
         except LammpsRunError as exc:
             exit_code, output = 1, str(exc)
     core_s = _cpu_children() - cpu0
-    particles = 0
-    with open(data, encoding="ascii") as fh:
-        for line in fh:
-            if line.strip().endswith("atoms"):
-                particles = int(line.split()[0])
-                break
+    particles = data_atom_count(data)
     logs, texts = ([log], []) if log.is_file() else ([], [output])
     row = {"name": name, "size": size, **{k: v for k, v in p.items() if k != "name"},
            "scale": f"{p['scale']:.10g}", "box": box(p["R"]), "particles": particles,

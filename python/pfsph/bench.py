@@ -218,16 +218,12 @@ def summarise(runs: list[dict], models: list[str], ranks: list[int]) -> dict:
             rates = sorted(x["particle_steps_per_s"] for x in mine)
             table[(model, r)] = {"best": rates[-1], "median": statistics.median(rates), "n": len(rates)}
     key = lambda x: (x["model"], x["ranks"])  # noqa: E731
-
-    def ratio_stats(num, den):
-        return ratios_within_rounds(runs, key, num, den)
-
     ratios = {}
     if "pfsph" in models:
         for model in models:
             for r in ranks:
-                ratios[("pfsph", model, r)] = ratio_stats(("pfsph", r), (model, r))
-    speedup = {model: ratio_stats((model, ranks[-1]), (model, ranks[0])) for model in models} \
+                ratios[("pfsph", model, r)] = ratios_within_rounds(runs, key, ("pfsph", r), (model, r))
+    speedup = {model: ratios_within_rounds(runs, key, (model, ranks[-1]), (model, ranks[0])) for model in models} \
         if len(ranks) > 1 else {}
     return {"table": table, "ratios": ratios, "speedup": speedup}
 

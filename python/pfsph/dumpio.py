@@ -306,6 +306,15 @@ def step_times(log_path, steps):
     return np.interp(steps, step, time)
 
 
+def data_atom_count(path) -> int:
+    """The atom count of a LAMMPS data file's header (``N atoms``), without reading its atoms; 0 if absent."""
+    with open(path, encoding="ascii", errors="replace") as fh:
+        for line in fh:
+            if line.strip().endswith("atoms"):
+                return int(line.split()[0])
+    return 0
+
+
 def read_data(path):
     """Read a LAMMPS data file (``atom_style atomic``) into a :class:`~pfsph.scene.Scene`.
 
