@@ -126,14 +126,23 @@ DEFAULTS = {"s": 0.05, "sigma": 0.32, "eq": 300, "ramp": 1500, "settle": 1500, "
             "mu": 1.0}
 
 
-def make_scene(work: Path, radius: float, box: float, thickness: float, wall_density=None) -> Path:
+def make_scene(work: Path, radius: float, box: float, thickness: float, wall_density=None, wall_mass=None,
+               wall_placement=None, wall_seed=0) -> Path:
+    """The drop 0.5 h above a flat wall: the toolkit's command line, or its API for a wall of its own
+    number density, particle mass or placement (the command line sets one density for all)."""
     work.mkdir(parents=True, exist_ok=True)
-    if wall_density is not None:  # a wall denser than the fluid: the toolkit's API (the CLI sets one density)
+    if wall_density is not None or wall_mass is not None or wall_placement is not None:
         from pfsph import scene
+        from pfsph.scene.core import WALL
 
-        wall = scene.flat_wall(box, box, thickness=thickness, density=wall_density, lz=thickness + 2 * radius + 4)
+        kwargs = {} if wall_placement is None else {"placement": wall_placement, "seed": wall_seed}
+        wall = scene.flat_wall(box, box, thickness=thickness, density=wall_density or 39.2,
+                               lz=thickness + 2 * radius + 4, **kwargs)
         drop = scene.droplet(radius=radius, placement="lattice")
-        scene.place_droplet(wall, drop, gap=0.5).write(work / "sessile.data")
+        placed = scene.place_droplet(wall, drop, gap=0.5)
+        if wall_mass is not None:
+            placed.masses[WALL] = float(wall_mass)
+        placed.write(work / "sessile.data")
         return work / "sessile.data"
     pfsph = Path(sys.executable).with_name("pfsph")
     cmd = [str(pfsph), "scene", "droplet", "--radius", str(radius), "--wall", "flat", "--box", str(box), str(box),
@@ -174,15 +183,18 @@ def analyze_stage(dump: Path) -> dict:
     return out
 
 
-def run_case(name: str) -> None:
+def run_case(name: str, spec=None, table: ResultsTable = TABLE) -> None:
+    """Run case ``name`` (``spec``: its (scene, variables), default ``CASES[name]``) and append a row per stage."""
     from pfsph.run import run_deck
 
-    (radius, box, thickness), extra = CASES[name]
+    (radius, box, thickness), extra = CASES[name] if spec is None else spec
     variables = dict(DEFAULTS)
     variables.update(extra)
-    work = PATHS.runs / TABLE.name / name
+    work = PATHS.runs / table.name / name
     wall_density = variables.pop("wall_density", None)
-    data = make_scene(work, radius, box, thickness, wall_density)
+    wall_mass = variables.pop("wall_mass", None)
+    wall_placement = variables.pop("wall_placement", None)
+    data = make_scene(work, radius, box, thickness, wall_density, wall_mass, wall_placement)
     variables["data"] = data.name
     stages = variables["slist"].split()
     steps_run = None
@@ -210,7 +222,8 @@ def run_case(name: str) -> None:
                "wall": variables["wall"], "direction": "down" if stages == sorted(stages, key=float, reverse=True)
                else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": steps_run,
                "hold": variables["hold"], "maxchunks": variables["maxchunks"], "tol": variables["tol"], "stage_end_step": chunks.get(s, ""),
-               "mu": variables["mu"], "wall_density": wall_density or 39.2,
+               "mu": variables["mu"], "wall_density": wall_density or 39.2, "wall_mass": wall_mass or 1.0,
+               "wall_placement": wall_placement or "lattice",
                "rhowall": variables.get("rhowall", 39.2), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"
         if status != "ok" and not dump.is_file():
@@ -221,7 +234,7 @@ def run_case(name: str) -> None:
                 row["status"] = status
             except Exception as exc:  # failure of the measurement is a result (e.g. drop spread off)
                 row["status"] = f"analysis failed: {type(exc).__name__}: {exc}"
-        TABLE.append(row)
+        table.append(row)
         print(row["name"], {k: row.get(k) for k in ("theta_cap", "theta_sec", "drift_cap", "leak_max", "status")},
               flush=True)
 

@@ -1,0 +1,86 @@
+"""Do the paper's 40 and 25 degree angles exist in the calibrated model without fluid inside the wall?
+
+    .venv/bin/python calibration/low_angles.py [--only NAME ...] [--list]
+
+The paper's prewetted runs (section 5) use theta0 = 25 and 40 deg.  With the calibrated model
+(s_ff = 0.078, ``constant wall 39.2``) the plain lattice wall lets fluid into the hollows of its top
+layer above s_sf = 0.06 and reaches no stationary angle below about 60 deg
+(docs/calibration.md sections 4.4-4.5).  This driver measures theta0(s_sf) on other walls,
+each s_sf held until stationary (``contact_angle.STATIONARY``), with the advancing (increasing
+s_sf) and the receding (decreasing s_sf) branch, and counts the fluid below the top wall layer
+in every frame:
+
+* ``plain``: the column lattice of the fluid's density (spacing 0.294 h), the reference;
+* ``fine``: a lattice of twice the number density and half the mass (spacing 0.233 h), the same mass
+  density, so the fluid's summation density and the wall's constant 39.2 are unchanged.  F_ij acts per
+  pair, so at equal s_sf the fine wall attracts twice as strongly: its s_sf axis is compared with
+  the plain wall's at ``s_sf * n_wall / n_fluid`` (column ``s_sf_equiv``);
+* ``amorphous``: a random slab relaxed to a minimum particle distance (no lattice hollows);
+* ``repulsion``: the plain lattice with the pair style's short-range fluid-wall repulsion;
+* ``summed``: the paper's literal wall, whose density is summed like the fluid's (the paper's
+  s_ff = 0.05 and its slab sigma, and the calibrated s_ff): the hypothesis that the paper's low
+  angles come from a wall that takes fluid in, quantified by the leak counts at each angle.
+
+One row per (case, s_sf) goes to ``results/calibration/low_angles.csv`` (cases there are skipped),
+measured as in ``calibration/contact_angle.py`` (cap fit and the paper's four sections over the
+second half of each stage, drift first to last quarter, leaks).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import contact_angle as ca  # noqa: E402  (the stage runner and the measurement of the contact-angle table)
+from pfsph.campaign import ResultsTable  # noqa: E402
+
+TABLE = ResultsTable(ca.PATHS.results / "low_angles.csv")
+
+HELD = {**ca.STATIONARY, **ca.CALIBRATED}
+FINE = {"wall_density": 78.4, "wall_mass": 0.5}
+FINE_UP = "0.025 0.03 0.0325 0.035 0.0375 0.04 0.045"
+#: the paper's s_ff = 0.05 with its slab sigma (0.131) choosing g for Bo = 1, the summed wall
+PAPER_SUMMED = {"wall": "summed", "s": 0.05, "sigma": 0.131, **ca.STATIONARY}
+
+R2 = (2.0, 12.0, 1.0)
+R25 = (2.5, 14.0, 1.0)
+
+CASES = {
+    # a finer lattice of equal mass density: s_sf 0.025-0.045 is 0.05-0.09 of the plain wall's adhesion,
+    # across the band 0.06-0.078 where the mean-field Young equation puts 60 deg to complete wetting
+    "R2-fine-up": (R2, {"wall": "constant", "slist": FINE_UP, **FINE, **HELD}),
+    "R2-fine-down": (R2, {"wall": "constant", "slist": " ".join(reversed(FINE_UP.split())), **FINE, **HELD}),
+    "R2.5-fine-up": (R25, {"wall": "constant", "slist": FINE_UP, **FINE, **HELD}),
+    # the paper's literal wall at its own s_ff, up to the paper's 40 and 25 deg s_sf (0.04, 0.05)
+    "R2-summed-paper-up": (R2, {"slist": "0.01 0.02 0.03 0.04 0.05", **PAPER_SUMMED}),
+    "R2-summed-paper-down": (R2, {"slist": "0.05 0.04 0.03 0.02 0.01", **PAPER_SUMMED}),
+    "R2.5-summed-paper-up": (R25, {"slist": "0.01 0.02 0.03 0.04 0.05", **PAPER_SUMMED}),
+    # the summed wall with the calibrated s_ff
+    "R2-summed-cal-up": (R2, {"wall": "summed", "slist": "0.01 0.02 0.04 0.06", **HELD}),
+}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--only", nargs="*", help="case names to run (default: all)")
+    p.add_argument("--list", action="store_true")
+    args = p.parse_args(argv)
+    have = {row["case"] for row in TABLE.rows()}
+    if args.list:
+        for k, v in CASES.items():
+            print(k, v, "done" if k in have else "")
+        return 0
+    for name in args.only or CASES:
+        if name not in CASES:
+            raise SystemExit(f"error: unknown case {name!r}; --list shows them")
+        if name in have:
+            continue
+        ca.run_case(name, CASES[name], table=TABLE)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
