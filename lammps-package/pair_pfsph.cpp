@@ -16,8 +16,11 @@
      pressure   -m_i m_j (P_i/rho_i^2 + P_j/rho_j^2) dW/dr e
      viscosity  2 mu_ij m_i m_j (v_i - v_j) / (rho_i rho_j r) dW/dr
      cohesion   s_ij [A W1(r) + B W2(r)] e
-   The cohesion energy U(r) = integral_r^h |F| dr' (F = -dU/dr e) is tallied
-   as the pair energy.
+     repulsion  F0_ij (1 - r/rc_ij)^2 e  for r < rc_ij (optional, per type
+                pair: pair_coeff I J s mu repulsion F0 rc; off by default)
+   The cohesion energy U(r) = integral_r^h |F| dr' (F = -dU/dr e) and the
+   repulsion energy F0_ij rc_ij/3 (1 - r/rc_ij)^3 are tallied as the pair
+   energy.
 ------------------------------------------------------------------------- */
 
 #include "pair_pfsph.h"
@@ -51,7 +54,7 @@ static constexpr double DEFAULT_F2 = 1.0;
 PairPfsph::PairPfsph(LAMMPS *lmp) :
     Pair(lmp), cut_global(0.0), coh_A(DEFAULT_A), coh_B(DEFAULT_B), coh_f1(DEFAULT_F1),
     coh_f2(DEFAULT_F2), cohesion(SHARED), s(nullptr), mu(nullptr), coh1(nullptr), coh2(nullptr),
-    density(nullptr)
+    rep_f0(nullptr), rep_rc(nullptr), rep_inv(nullptr), density(nullptr)
 {
   single_enable = 1;
   restartinfo = 1;
@@ -70,6 +73,9 @@ PairPfsph::~PairPfsph()
     memory->destroy(mu);
     memory->destroy(coh1);
     memory->destroy(coh2);
+    memory->destroy(rep_f0);
+    memory->destroy(rep_rc);
+    memory->destroy(rep_inv);
   }
 }
 
@@ -113,6 +119,32 @@ double PairPfsph::cohesion_energy(int itype, int jtype, double r) const
       coh2[itype][jtype] * PFSPH::kernel_shape_tail(kernel2.q_per_r * r) / kernel2.q_per_r;
 }
 
+/* ----------------------------------------------------------------------
+   short-range repulsion F(r) = F0 (1 - r/rc)^2 along e for r < rc, and its
+   potential E(r) = integral_r^rc F dr' = F0 rc/3 (1 - r/rc)^3; both vanish
+   at rc with the force, so the force is continuous there
+------------------------------------------------------------------------- */
+
+bool PairPfsph::repulsion_active() const
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j] && rep_f0[i][j] > 0.0) return true;
+  return false;
+}
+
+double PairPfsph::repulsion_force(int itype, int jtype, double r) const
+{
+  const double t = PFSPH::clamp_zero(1.0 - r * rep_inv[itype][jtype]);
+  return rep_f0[itype][jtype] * t * t;
+}
+
+double PairPfsph::repulsion_energy(int itype, int jtype, double r) const
+{
+  const double t = PFSPH::clamp_zero(1.0 - r * rep_inv[itype][jtype]);
+  return rep_f0[itype][jtype] * rep_rc[itype][jtype] * t * t * t / 3.0;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairPfsph::allocate()
@@ -127,6 +159,12 @@ void PairPfsph::allocate()
   memory->create(mu, np1, np1, "pair:mu");
   memory->create(coh1, np1, np1, "pair:coh1");
   memory->create(coh2, np1, np1, "pair:coh2");
+  memory->create(rep_f0, np1, np1, "pair:rep_f0");
+  memory->create(rep_rc, np1, np1, "pair:rep_rc");
+  memory->create(rep_inv, np1, np1, "pair:rep_inv");
+  // the repulsion is optional: off (F0 = 0, no cutoff) until pair_coeff sets it
+  for (int i = 0; i < np1; i++)
+    for (int j = 0; j < np1; j++) rep_f0[i][j] = rep_rc[i][j] = rep_inv[i][j] = 0.0;
 }
 
 /* ----------------------------------------------------------------------
@@ -197,13 +235,16 @@ void PairPfsph::setup_kernels()
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I J s mu
+   pair_coeff I J s mu [repulsion F0 rc]
+   (without the keyword the pair has no repulsion, also when an earlier
+   pair_coeff gave it one)
 ------------------------------------------------------------------------- */
 
 void PairPfsph::coeff(int narg, char **arg)
 {
-  if (narg != 4)
-    error->all(FLERR, "Pair coeff for pfsph needs exactly 'I J s mu' ({} arguments given)", narg);
+  if (narg < 4)
+    error->all(FLERR, "Pair coeff for pfsph needs 'I J s mu [repulsion F0 rc]' ({} arguments given)",
+               narg);
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
@@ -215,11 +256,39 @@ void PairPfsph::coeff(int narg, char **arg)
   if (s_one < 0.0) error->all(FLERR, "Pair pfsph interaction strength s must be >= 0, not {}", s_one);
   if (mu_one < 0.0) error->all(FLERR, "Pair pfsph viscosity mu must be >= 0, not {}", mu_one);
 
+  double rep_f0_one = 0.0, rep_rc_one = 0.0;
+  bool rep_given = false;
+  int iarg = 4;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (key == "repulsion") {
+      if (rep_given) error->all(FLERR, "Pair coeff pfsph keyword 'repulsion' is given twice");
+      if (iarg + 3 > narg)
+        error->all(FLERR,
+                   "Pair coeff pfsph keyword 'repulsion' needs two values, F0 and rc ({} given)",
+                   narg - iarg - 1);
+      rep_f0_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      rep_rc_one = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (!(rep_f0_one >= 0.0))
+        error->all(FLERR, "Pair pfsph repulsion amplitude F0 must be >= 0, not {}", rep_f0_one);
+      if (!(rep_rc_one > 0.0 && rep_rc_one <= cut_global))
+        error->all(FLERR,
+                   "Pair pfsph repulsion cutoff rc must be in (0, h] = (0, {}] (a distance), not {}",
+                   cut_global, rep_rc_one);
+      rep_given = true;
+      iarg += 3;
+    } else {
+      error->all(FLERR, "Unknown pair_coeff pfsph keyword '{}' (expected 'repulsion F0 rc')", key);
+    }
+  }
+
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
     for (int j = MAX(jlo, i); j <= jhi; j++) {
       s[i][j] = s_one;
       mu[i][j] = mu_one;
+      rep_f0[i][j] = rep_f0_one;
+      rep_rc[i][j] = rep_rc_one;
       setflag[i][j] = 1;
       count++;
     }
@@ -258,10 +327,26 @@ double PairPfsph::init_one(int i, int j)
     error->all(FLERR, "Pair pfsph coefficients for types {} {} are not set (pfsph does not mix: "
                "give 'pair_coeff {} {} s mu')", i, j, i, j);
 
+  // fix adapt may have changed the repulsion amplitude, pair_style the cutoff h
+  if (!(rep_f0[i][j] >= 0.0))
+    error->all(FLERR, "Pair pfsph repulsion amplitude F0 for types {} {} must be >= 0, not {}", i, j,
+               rep_f0[i][j]);
+  if (rep_f0[i][j] > 0.0 && rep_rc[i][j] <= 0.0)
+    error->all(FLERR,
+               "Pair pfsph repulsion amplitude {} for types {} {} has no cutoff: give "
+               "'pair_coeff {} {} s mu repulsion F0 rc'",
+               rep_f0[i][j], i, j, i, j);
+  if (rep_rc[i][j] > cut_global)
+    error->all(FLERR, "Pair pfsph repulsion cutoff rc = {} for types {} {} exceeds h = {}",
+               rep_rc[i][j], i, j, cut_global);
+
   s[j][i] = s[i][j];
   mu[j][i] = mu[i][j];
   coh1[i][j] = coh1[j][i] = s[i][j] * coh_A * kernel1.alpha;
   coh2[i][j] = coh2[j][i] = s[i][j] * coh_B * kernel2.alpha;
+  rep_f0[j][i] = rep_f0[i][j];
+  rep_rc[j][i] = rep_rc[i][j];
+  rep_inv[i][j] = rep_inv[j][i] = rep_rc[i][j] > 0.0 ? 1.0 / rep_rc[i][j] : 0.0;
   return cut_global;
 }
 
@@ -277,8 +362,9 @@ double PairPfsph::max_viscosity() const
 }
 
 /* ----------------------------------------------------------------------
-   central part of the pair force (pressure + cohesion); the viscous force
-   depends on velocities and is not along r, so it is not included
+   central part of the pair force (pressure + cohesion + repulsion); the
+   viscous force depends on velocities and is not along r, so it is not
+   included
 ------------------------------------------------------------------------- */
 
 double PairPfsph::single(int i, int j, int itype, int jtype, double rsq, double, double,
@@ -310,8 +396,9 @@ double PairPfsph::single(int i, int j, int itype, int jtype, double rsq, double,
   const double mj = rmass ? rmass[j] : mass[jtype];
   const double p_rho2_sum =
       fields[i][1] / (fields[i][0] * fields[i][0]) + fields[j][1] / (fields[j][0] * fields[j][0]);
-  fforce = (cohesion_force(itype, jtype, r) - mi * mj * kernel.derivative(r) * p_rho2_sum) / r;
-  return cohesion_energy(itype, jtype, r);
+  fforce = (cohesion_force(itype, jtype, r) + repulsion_force(itype, jtype, r) -
+            mi * mj * kernel.derivative(r) * p_rho2_sum) / r;
+  return cohesion_energy(itype, jtype, r) + repulsion_energy(itype, jtype, r);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -345,17 +432,32 @@ void PairPfsph::read_restart_settings(FILE *fp)
   setup_kernels();
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   per type pair: a flag, then s and mu if set, then F0 and rc if the pair's
+   repulsion was given.  The flag is 0 (unset), RESTART_SET or, for a pair
+   with repulsion coefficients, RESTART_SET_REPULSION, so that a file
+   without repulsion is laid out as before the term existed and files
+   written then are still read.
+------------------------------------------------------------------------- */
+
+static constexpr int RESTART_SET = 1;
+static constexpr int RESTART_SET_REPULSION = 2;
 
 void PairPfsph::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
-      fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (setflag[i][j]) {
+      const bool with_repulsion = setflag[i][j] && rep_rc[i][j] > 0.0;
+      const int flag = !setflag[i][j] ? 0 : with_repulsion ? RESTART_SET_REPULSION : RESTART_SET;
+      fwrite(&flag, sizeof(int), 1, fp);
+      if (flag) {
         fwrite(&s[i][j], sizeof(double), 1, fp);
         fwrite(&mu[i][j], sizeof(double), 1, fp);
+      }
+      if (with_repulsion) {
+        fwrite(&rep_f0[i][j], sizeof(double), 1, fp);
+        fwrite(&rep_rc[i][j], sizeof(double), 1, fp);
       }
     }
 }
@@ -367,9 +469,13 @@ void PairPfsph::read_restart(FILE *fp)
   const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
-      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
-      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
-      if (setflag[i][j]) {
+      int flag = 0;
+      if (me == 0) utils::sfread(FLERR, &flag, sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&flag, 1, MPI_INT, 0, world);
+      if (flag != 0 && flag != RESTART_SET && flag != RESTART_SET_REPULSION)
+        error->all(FLERR, "Pair pfsph restart file is corrupt: flag {} for types {} {}", flag, i, j);
+      setflag[i][j] = flag ? 1 : 0;
+      if (flag) {
         if (me == 0) {
           utils::sfread(FLERR, &s[i][j], sizeof(double), 1, fp, nullptr, error);
           utils::sfread(FLERR, &mu[i][j], sizeof(double), 1, fp, nullptr, error);
@@ -377,25 +483,47 @@ void PairPfsph::read_restart(FILE *fp)
         MPI_Bcast(&s[i][j], 1, MPI_DOUBLE, 0, world);
         MPI_Bcast(&mu[i][j], 1, MPI_DOUBLE, 0, world);
       }
+      if (flag == RESTART_SET_REPULSION) {
+        if (me == 0) {
+          utils::sfread(FLERR, &rep_f0[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &rep_rc[i][j], sizeof(double), 1, fp, nullptr, error);
+        }
+        MPI_Bcast(&rep_f0[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&rep_rc[i][j], 1, MPI_DOUBLE, 0, world);
+      }
     }
 }
 
 /* ---------------------------------------------------------------------- */
 
+// the pair's coefficients as pair_coeff (and a data file) reads them after I J
+static void write_coeffs(FILE *fp, double s, double mu, double rep_f0, double rep_rc)
+{
+  fprintf(fp, " %.17g %.17g", s, mu);
+  if (rep_rc > 0.0) fprintf(fp, " repulsion %.17g %.17g", rep_f0, rep_rc);
+  fprintf(fp, "\n");
+}
+
 void PairPfsph::write_data(FILE *fp)
 {
-  for (int i = 1; i <= atom->ntypes; i++) fprintf(fp, "%d %.17g %.17g\n", i, s[i][i], mu[i][i]);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    fprintf(fp, "%d", i);
+    write_coeffs(fp, s[i][i], mu[i][i], rep_f0[i][i], rep_rc[i][i]);
+  }
 }
 
 void PairPfsph::write_data_all(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++)
-      fprintf(fp, "%d %d %.17g %.17g\n", i, j, s[i][j], mu[i][j]);
+    for (int j = i; j <= atom->ntypes; j++) {
+      fprintf(fp, "%d %d", i, j);
+      write_coeffs(fp, s[i][j], mu[i][j], rep_f0[i][j], rep_rc[i][j]);
+    }
 }
 
 /* ----------------------------------------------------------------------
-   s and mu for fix adapt (it calls reinit(), which re-derives coh1/coh2)
+   s, mu and the repulsion amplitude for fix adapt (it calls reinit(),
+   which re-derives coh1/coh2 and checks the repulsion coefficients)
 ------------------------------------------------------------------------- */
 
 void *PairPfsph::extract(const char *str, int &dim)
@@ -403,6 +531,7 @@ void *PairPfsph::extract(const char *str, int &dim)
   dim = 2;
   if (strcmp(str, "s") == 0) return (void *) s;
   if (strcmp(str, "mu") == 0) return (void *) mu;
+  if (strcmp(str, "repulsion") == 0) return (void *) rep_f0;
   dim = 0;
   if (strcmp(str, "cut_global") == 0) return (void *) &cut_global;
   return nullptr;

@@ -12,7 +12,8 @@
 /* ----------------------------------------------------------------------
    pair_style pfsph: the momentum equation of Kordilla, Tartakovsky & Geyer
    (2013), eq. 13 - SPH pressure gradient, Morris viscosity and the pairwise
-   cohesion/adhesion force F_ij of eq. 15.  Density and pressure come from
+   cohesion/adhesion force F_ij of eq. 15, plus an optional short-range
+   repulsion per type pair (off by default).  Density and pressure come from
    fix pfsph/density.
 ------------------------------------------------------------------------- */
 
@@ -62,12 +63,17 @@ class PairPfsph : public Pair {
   int cohesion;                      // EACH or SHARED normalisation of W1, W2
   double **s, **mu;                  // per type pair: interaction strength, viscosity
   double **coh1, **coh2;             // s*A*alpha_1 and s*B*alpha_2
+  double **rep_f0, **rep_rc;         // per type pair: repulsion amplitude (force) and cutoff
+  double **rep_inv;                  // 1/rep_rc (0 where no cutoff is set)
   PFSPH::Kernel kernel, kernel1, kernel2;    // W(h), W1(h1) and W2(h2) with unit amplitude
   class FixPfsphDensity *density;
 
   // the pair loop (pfsph_pair_loops.h), shared with pair pfsph/omp
   template <class Tally> void eval(int iifrom, int iito, int eflag, double *f, Tally &tally);
-  template <class Tally, int MASSES, bool W2_IS_W> void eval_masses(int iifrom, int iito, int eflag, double *f, Tally &tally);
+  template <class Tally, int MASSES>
+  void eval_variant(bool w2_is_w, bool repulsion, int iifrom, int iito, int eflag, double *f, Tally &tally);
+  template <class Tally, int MASSES, bool W2_IS_W, bool REPULSION>
+  void eval_masses(int iifrom, int iito, int eflag, double *f, Tally &tally);
   // energy/virial of one pair for the serial loop: Pair::ev_tally_xyz
   struct SerialTally {
     PairPfsph *pair;
@@ -94,6 +100,9 @@ class PairPfsph : public Pair {
   void setup_kernels();
   double cohesion_force(int, int, double) const;
   double cohesion_energy(int, int, double) const;
+  bool repulsion_active() const;
+  double repulsion_force(int, int, double) const;
+  double repulsion_energy(int, int, double) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -69,23 +69,37 @@ template <class Tally> void PairPfsph::eval(int iifrom, int iito, int eflag, dou
 {
   // W2 has the support of W when cohesion f2 = 1 (the default): one kernel less per pair
   const bool w2_is_w = kernel2.q_per_r == kernel.q_per_r;
+  // the short-range repulsion has its own loop, so that runs without it
+  // (every F0_ij = 0, the default) run the loop they ran before it existed;
+  // checked on every call, as fix adapt may switch it on or off
+  const bool repulsion = repulsion_active();
   switch (pair_masses(atom)) {
     case MASS_UNIFORM:
-      if (w2_is_w) eval_masses<Tally, MASS_UNIFORM, true>(iifrom, iito, eflag, f, tally);
-      else eval_masses<Tally, MASS_UNIFORM, false>(iifrom, iito, eflag, f, tally);
+      eval_variant<Tally, MASS_UNIFORM>(w2_is_w, repulsion, iifrom, iito, eflag, f, tally);
       break;
     case MASS_PER_TYPE:
-      if (w2_is_w) eval_masses<Tally, MASS_PER_TYPE, true>(iifrom, iito, eflag, f, tally);
-      else eval_masses<Tally, MASS_PER_TYPE, false>(iifrom, iito, eflag, f, tally);
+      eval_variant<Tally, MASS_PER_TYPE>(w2_is_w, repulsion, iifrom, iito, eflag, f, tally);
       break;
     case MASS_PER_ATOM:
-      if (w2_is_w) eval_masses<Tally, MASS_PER_ATOM, true>(iifrom, iito, eflag, f, tally);
-      else eval_masses<Tally, MASS_PER_ATOM, false>(iifrom, iito, eflag, f, tally);
+      eval_variant<Tally, MASS_PER_ATOM>(w2_is_w, repulsion, iifrom, iito, eflag, f, tally);
       break;
   }
 }
 
-template <class Tally, int MASSES, bool W2_IS_W>
+template <class Tally, int MASSES>
+void PairPfsph::eval_variant(bool w2_is_w, bool repulsion, int iifrom, int iito, int eflag,
+                             double *const f, Tally &tally)
+{
+  if (w2_is_w) {
+    if (repulsion) eval_masses<Tally, MASSES, true, true>(iifrom, iito, eflag, f, tally);
+    else eval_masses<Tally, MASSES, true, false>(iifrom, iito, eflag, f, tally);
+  } else {
+    if (repulsion) eval_masses<Tally, MASSES, false, true>(iifrom, iito, eflag, f, tally);
+    else eval_masses<Tally, MASSES, false, false>(iifrom, iito, eflag, f, tally);
+  }
+}
+
+template <class Tally, int MASSES, bool W2_IS_W, bool REPULSION>
 void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Tally &tally)
 {
   // atom->x and atom->v are contiguous nmax x 3 blocks (memory->create)
@@ -120,6 +134,8 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
     const double *mu_i = mu[itype];
     const double *coh1_i = coh1[itype];
     const double *coh2_i = coh2[itype];
+    const double *rep_f0_i = rep_f0[itype];
+    const double *rep_inv_i = rep_inv[itype];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
@@ -148,8 +164,13 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
         const double mimj_dwdr = mi * mj * (dwdr_scale * dwdq);
 
         const double w2 = W2_IS_W ? w : PFSPH::kernel_shape(q2_per_r * r);
-        const double fcohesion = coh1_i[jtype] * PFSPH::kernel_shape(q1_per_r * r) + coh2_i[jtype] * w2;
-        const double fpair = (fcohesion - mimj_dwdr * (p_rho2_i + p_rho2[j])) * rinv;
+        double fcentral = coh1_i[jtype] * PFSPH::kernel_shape(q1_per_r * r) + coh2_i[jtype] * w2;
+        if (REPULSION) {
+          // F0 (1 - r/rc)^2, exactly 0 from rc on (and for pairs with F0 = 0)
+          const double t = PFSPH::clamp_zero(1.0 - r * rep_inv_i[jtype]);
+          fcentral += rep_f0_i[jtype] * t * t;
+        }
+        const double fpair = (fcentral - mimj_dwdr * (p_rho2_i + p_rho2[j])) * rinv;
         const double fvisc = 2.0 * mu_i[jtype] * mimj_dwdr * rinv * inv_rhoi * inv_rho[j];
 
         const double fx = delx * fpair + fvisc * (vxtmp - v[3 * j + 0]);
@@ -181,8 +202,11 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
           const double rsq = delx * delx + dely * dely + delz * delz;
           if (rsq == 0.0 || rsq >= cutsq_global) continue;
           const int jtype = type[j];
-          const double evdwl =
-              (eflag && s_i[jtype] != 0.0) ? cohesion_energy(itype, jtype, sqrt(rsq)) : 0.0;
+          double evdwl = 0.0;
+          if (eflag) {
+            if (s_i[jtype] != 0.0) evdwl = cohesion_energy(itype, jtype, sqrt(rsq));
+            if (REPULSION && rep_f0_i[jtype] != 0.0) evdwl += repulsion_energy(itype, jtype, sqrt(rsq));
+          }
           tally(i, j, nlocal, newton_pair, evdwl, bfx[k], bfy[k], bfz[k], delx, dely, delz);
         }
       }

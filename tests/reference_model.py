@@ -13,9 +13,11 @@ Model (h = cutoff, r_ij = x_i - x_j, e = r_ij / r)::
     F_ij  = -m_i m_j (P_i/rho_i^2 + P_j/rho_j^2) W'(r) e              pressure
             + 2 mu_ij m_i m_j (v_i - v_j) W'(r) / (rho_i rho_j r)     viscosity
             + s_ij [A W1(r) + B W2(r)] e                               cohesion
+            + F0_ij (1 - r/rc_ij)^2 e   (r < rc_ij only)                 repulsion
     W_k(r) = alpha_k w(3 r / h_k),  h_k = f_k h,
     alpha_k = alpha(h_k) ("each") or alpha(h) ("shared")
     U_ij  = s_ij [A alpha_1 (h_1/3) tail(3r/h_1) + B alpha_2 (h_2/3) tail(3r/h_2)]
+            + F0_ij rc_ij / 3 (1 - r/rc_ij)^3   (r < rc_ij only)
 """
 
 from __future__ import annotations
@@ -164,7 +166,9 @@ class Model:
 
     ``s`` and ``mu`` are symmetric (ntypes+1, ntypes+1) arrays indexed by
     LAMMPS types (row/column 0 unused); ``masses`` per type likewise
-    (index 0 unused).  ``constant`` = (type mask function or boolean array,
+    (index 0 unused).  ``rep_f0`` and ``rep_rc`` (same layout, optional) are
+    the amplitude and cutoff of the short-range repulsion; a pair with
+    amplitude 0 has none.  ``constant`` = (type mask function or boolean array,
     rho) fixes the density of some atoms.
     """
 
@@ -178,6 +182,8 @@ class Model:
     f1: float = 0.8
     f2: float = 1.0
     cohesion: str = "shared"
+    rep_f0: np.ndarray | None = None
+    rep_rc: np.ndarray | None = None
 
     def cohesion_kernels(self):
         """(h1, alpha1, h2, alpha2)."""
@@ -204,6 +210,32 @@ class Model:
             + self.B * a2 * (h2 / 3.0) * K.tail(3.0 * r / h2)
         )
 
+    def _repulsion(self, r, ti, tj):
+        """(F0, rc, 1 - r/rc where r < rc else 0) per pair; zeros without repulsion."""
+        r = np.asarray(r, dtype=float)
+        if self.rep_f0 is None:
+            zero = np.zeros_like(r)
+            return zero, zero, zero
+        amp = np.asarray(self.rep_f0, float)[ti, tj]
+        rc = np.asarray(self.rep_rc, float)[ti, tj]
+        inside = (amp > 0.0) & (r < rc)
+        t = np.where(inside, 1.0 - r / np.where(inside, rc, 1.0), 0.0)
+        return amp, rc, t
+
+    def repulsion_force(self, r, ti, tj):
+        """Scalar short-range repulsion along e: F0 (1 - r/rc)^2 for r < rc."""
+        amp, _, t = self._repulsion(r, ti, tj)
+        return amp * t**2
+
+    def repulsion_energy(self, r, ti, tj):
+        """Its potential, the integral of the force from r to rc: F0 rc/3 (1 - r/rc)^3."""
+        amp, rc, t = self._repulsion(r, ti, tj)
+        return amp * rc * t**3 / 3.0
+
+    def pair_energy(self, r, ti, tj):
+        """The tallied pair energy: cohesion plus repulsion potential."""
+        return self.cohesion_energy(r, ti, tj) + self.repulsion_energy(r, ti, tj)
+
 
 @dataclass
 class Result:
@@ -217,7 +249,7 @@ class Result:
     eos_energy: float
     virial: np.ndarray  # xx yy zz xy xz yz: sum over unordered pairs of d_a F_b
     pairs: Pairs
-    central: np.ndarray  # per ordered pair: scalar central force (pressure + cohesion) along e
+    central: np.ndarray  # per ordered pair: scalar central force (pressure + cohesion + repulsion) along e
 
 
 def density(model: Model, types, pairs: Pairs, constant_mask=None, constant_rho=None,
@@ -254,7 +286,7 @@ def evaluate(model: Model, x, v, types, box=None, periodic=(True, True, True),
     e = d / r[:, None]
     dwdr = K.kernel_dr(r, model.h)
     f_press = -m[i] * m[j] * (P[i] / rho[i] ** 2 + P[j] / rho[j] ** 2) * dwdr
-    f_coh = model.cohesion_force(r, ti, tj)
+    f_coh = model.cohesion_force(r, ti, tj) + model.repulsion_force(r, ti, tj)
     central = f_press + f_coh
     visc = (2.0 * model.mu[ti, tj] * m[i] * m[j] * dwdr / (rho[i] * rho[j] * r))[:, None] * (v[i] - v[j])
     fpair = central[:, None] * e + visc
@@ -263,7 +295,7 @@ def evaluate(model: Model, x, v, types, box=None, periodic=(True, True, True),
     for k in range(3):
         force[:, k] = np.bincount(i, weights=fpair[:, k], minlength=n)
     # each unordered pair appears twice: halve pair sums
-    pair_energy = 0.5 * float(np.sum(model.cohesion_energy(r, ti, tj)))
+    pair_energy = 0.5 * float(np.sum(model.pair_energy(r, ti, tj)))
     comps = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
     virial = np.array([0.5 * np.sum(d[:, a] * fpair[:, b]) for a, b in comps])
     eos_energy = float(np.sum(m * model.eos.energy(rho)))

@@ -451,3 +451,19 @@ def test_sessile_deck_rejects_a_bad_check_value(tmp_path):
     run = sessile_run(tmp_path, check="maybe")
     assert run.returncode != 0
     assert "ERROR: check = maybe: use yes or no" in run.stdout
+
+
+def test_sessile_deck_passes_the_wall_repulsion_to_pair_coeff(tmp_path):
+    """-var rep F0 -var rrep rc reach pair_coeff 1 2 (default: F0 = 0, off); a bad rc is named."""
+    sessile_scene(tmp_path / "sessile.data")
+    short = dict(eq=0, ramp=20, settle=20, hold=20, data=tmp_path / "sessile.data")
+    run = sessile_run(tmp_path / "on", rep=10, rrep=0.25, **short)
+    run.check_returncode()
+    assert re.search(r"^pair_coeff +1 2 0\.0 1\.0 repulsion 10 0\.25$", run.log, re.M)
+    assert "STAGE END s_sf = 0.06" in run.log
+    default = sessile_run(tmp_path / "default", **short)
+    default.check_returncode()
+    assert re.search(r"^pair_coeff +1 2 0\.0 1\.0 repulsion 0 0\.25$", default.log, re.M)
+    bad = sessile_run(tmp_path / "bad", rep=10, rrep=1.5, **short)
+    assert bad.returncode != 0
+    assert "repulsion cutoff rc must be in (0, h] = (0, 1] (a distance), not 1.5" in bad.output

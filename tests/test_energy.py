@@ -9,6 +9,12 @@ to pe; without it etotal visibly drifts (the negative control).
 Measured (1301 atoms, dt = 0.002, 1000 steps): relative drift of etotal
 with the EOS energy 6e-8 (1.2e-8 absolute); without it etotal changes by
 6.3e-3 absolute, half of its initial value -0.0129.
+
+The short-range repulsion (``pair_coeff ... repulsion F0 rc``) adds its
+potential F0 rc/3 (1 - r/rc)^3 to the pair energy: a variant of the drop
+with it on conserves etotal too, and on a random two-type configuration
+the force on the atoms that feel the repulsion most is minus the central
+finite difference of pe (pair + EOS energy) to 1e-7.
 """
 
 from __future__ import annotations
@@ -112,8 +118,10 @@ def test_negative_control_without_eos_energy(runs):
             "eos vdw 1.6 3.0 0.3333333333 scale 16.9975",
             "eos linear 1.0 39.2 p0 0.1",
         ),
+        # short-range repulsion reaching the nearest neighbours (fcc at 39.2: 0.33 h)
+        ("pair_coeff * * 0.05 0.0", "pair_coeff * * 0.05 0.0 repulsion 1.0 0.4"),
     ],
-    ids=["cohesion_each", "eos_linear"],
+    ids=["cohesion_each", "eos_linear", "repulsion"],
 )
 def test_total_energy_conserved_variants(change, tmp_path):
     from conftest import run_lammps
@@ -127,3 +135,61 @@ def test_total_energy_conserved_variants(change, tmp_path):
     drift = np.abs(etot - etot[0]).max() / abs(etot[0])
     assert drift < 1e-5, f"etotal drifted by {drift:.3e} (relative)"
     assert np.ptp(t["KinEng"]) > 100 * np.ptp(etot)
+
+
+FD_DECK = """units lj
+atom_style atomic
+boundary p p p
+comm_modify vel yes
+read_data config.data
+pair_style pfsph 1.0 cohesion shared
+{coeffs}
+fix dens all pfsph/density {eos}
+fix_modify dens energy yes
+thermo_style custom step pe
+thermo_modify norm no format float %.17g
+run 0
+write_dump all custom dump.txt id fx fy fz modify format float %.17g
+{moves}
+"""
+
+
+def test_force_is_minus_energy_gradient_with_repulsion(tmp_path):
+    """f_i = -d(pe)/dx_i by central differences; pe = pair energy with repulsion + EOS energy, mu = 0."""
+    import reference_model as ref
+    from conftest import read_dump, run_lammps, write_data
+    from test_reference_forces import MASSES, REP_F0, REP_RC, S, VDW, make_config
+
+    x, v, types, box = make_config(26, H)
+    model = ref.Model(h=H, eos=VDW, s=S, mu=np.zeros_like(S), masses=MASSES, rep_f0=REP_F0, rep_rc=REP_RC)
+    # the four atoms with the largest repulsion (summed over their pairs)
+    p = ref.find_pairs(x, H, box)
+    f_rep = np.bincount(p.i, weights=model.repulsion_force(p.r, types[p.i], types[p.j]), minlength=len(x))
+    atoms = np.argsort(f_rep)[-4:]
+    assert f_rep[atoms].min() > 0.5
+    delta = 1e-5
+    moves = []
+    for a in atoms:
+        moves.append(f"group g{a} id {a + 1}")
+        for d in range(3):
+            for sign, run in ((1.0, True), (-2.0, True), (1.0, False)):
+                step = [0.0, 0.0, 0.0]
+                step[d] = sign * delta
+                moves.append(f"displace_atoms g{a} move {step[0]!r} {step[1]!r} {step[2]!r} units box")
+                if run:
+                    moves.append("run 0")
+    coeffs = "\n".join(
+        f"pair_coeff {a} {b} {float(S[a, b])!r} 0.0"
+        + (f" repulsion {float(REP_F0[a, b])!r} {float(REP_RC[a, b])!r}" if REP_F0[a, b] > 0 else "")
+        for a, b in ((1, 1), (1, 2), (2, 2))
+    )
+    write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
+    run = run_lammps(FD_DECK.format(coeffs=coeffs, eos=VDW.fix_args(), moves="\n".join(moves)), tmp_path)
+    f = read_dump(tmp_path / "dump.txt").vec("fx", "fy", "fz")
+    pe = [run.thermo(k)["PotEng"][0] for k in range(1 + 2 * 3 * len(atoms))]
+    fd = -(np.array(pe[1::2]) - np.array(pe[2::2])) / (2.0 * delta)
+    want = f[atoms].ravel()
+    scale = np.abs(want).max()
+    assert np.abs(fd - want).max() < 1e-7 * scale, (fd, want)
+    # the repulsion is a visible part of these forces, so a wrong repulsion energy would show
+    assert f_rep[atoms].min() > 1e-2 * scale

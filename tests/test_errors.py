@@ -57,10 +57,62 @@ CASES = {
         dict(coeff="pair_coeff 1 1 0.05 0.1\npair_coeff 2 2 0.05 0.1"),
         [r"coefficients for types 1 2 are not set", r"does not mix"],
     ),
-    "pair_coeff_too_few": (dict(coeff="pair_coeff * * 0.05"), [r"exactly 'I J s mu' \(3 arguments"]),
+    "pair_coeff_too_few": (
+        dict(coeff="pair_coeff * * 0.05"),
+        [r"needs 'I J s mu \[repulsion F0 rc\]' \(3 arguments"],
+    ),
     "pair_coeff_too_many": (
         dict(coeff="pair_coeff * * 0.05 0.1 7"),
-        [r"exactly 'I J s mu' \(5 arguments"],
+        [r"Unknown pair_coeff pfsph keyword '7' \(expected 'repulsion F0 rc'\)"],
+    ),
+    # the short-range repulsion: pair_coeff I J s mu repulsion F0 rc
+    "repulsion_unknown_keyword": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsoin 5.0 0.25"),
+        [r"Unknown pair_coeff pfsph keyword 'repulsoin'"],
+    ),
+    "repulsion_without_values": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion"),
+        [r"keyword 'repulsion' needs two values, F0 and rc \(0 given\)"],
+    ),
+    "repulsion_missing_cutoff": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion 5.0"),
+        [r"keyword 'repulsion' needs two values, F0 and rc \(1 given\)"],
+    ),
+    "repulsion_extra_value": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion 5.0 0.25 0.3"),
+        [r"Unknown pair_coeff pfsph keyword '0.3'"],
+    ),
+    "repulsion_twice": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion 5.0 0.25 repulsion 6.0 0.25"),
+        [r"keyword 'repulsion' is given twice"],
+    ),
+    "repulsion_negative_amplitude": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion -5.0 0.25"),
+        [r"repulsion amplitude F0 must be >= 0, not -5"],
+    ),
+    "repulsion_non_numeric_amplitude": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion big 0.25"),
+        [r"Expected floating point parameter instead of 'big'"],
+    ),
+    "repulsion_cutoff_zero": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion 5.0 0"),
+        [r"repulsion cutoff rc must be in \(0, h\] = \(0, 1\] \(a distance\), not 0"],
+    ),
+    "repulsion_cutoff_negative": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion 5.0 -0.25"),
+        [r"repulsion cutoff rc must be in \(0, h\]", r"not -0.25"],
+    ),
+    "repulsion_cutoff_beyond_h": (
+        dict(coeff="pair_coeff * * 0.05 0.1 repulsion 5.0 1.5"),
+        [r"repulsion cutoff rc must be in \(0, h\] = \(0, 1\]", r"not 1.5"],
+    ),
+    # pair_style re-issued with a smaller h after the coefficients: caught at init
+    "repulsion_cutoff_beyond_new_h": (
+        dict(
+            coeff="pair_coeff * * 0.05 0.1 repulsion 5.0 0.9",
+            insert=[("dens", "pair_style pfsph 0.8")],
+        ),
+        [r"repulsion cutoff rc = 0.9 for types 1 1 exceeds h = 0.8"],
     ),
     "negative_s": (dict(coeff="pair_coeff * * -0.05 0.1"), [r"strength s must be >= 0, not -0.05"]),
     "negative_mu": (dict(coeff="pair_coeff * * 0.05 -1"), [r"viscosity mu must be >= 0, not -1"]),

@@ -12,6 +12,8 @@
 (c) ``compute pair/local dist eng force`` (Pair::single: the central
     pressure + cohesion part, and the cohesion energy) against the reference
     per pair.
+Each also with the short-range repulsion on the 1-1 and 1-2 pairs
+(``pair_coeff ... repulsion F0 rc``, test_reference_forces.REP_F0/REP_RC).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import pytest
 
 import reference_model as ref
 from conftest import read_dump, run_lammps, write_data
-from test_reference_forces import MASSES, MU, S, VDW, make_config, model_for
+from test_reference_forces import MASSES, MU, REP_RC, VDW, coeff_line, make_config, model_for
 
 HEADER = """units lj
 atom_style atomic
@@ -30,19 +32,22 @@ newton {newton}
 comm_modify vel yes
 read_data config.data
 pair_style pfsph {h!r} cohesion each
-pair_coeff 1 1 {s11!r} {mu11!r}
-pair_coeff 1 2 {s12!r} {mu12!r}
-pair_coeff 2 2 {s22!r} {mu22!r}
+{coeffs}
 fix dens all pfsph/density {eos}
 """
 
 
-def header(boundary="p p p", newton="on", h=1.0):
-    return HEADER.format(
-        boundary=boundary, newton=newton, h=h, eos=VDW.fix_args(),
-        s11=float(S[1, 1]), mu11=float(MU[1, 1]), s12=float(S[1, 2]), mu12=float(MU[1, 2]),
-        s22=float(S[2, 2]), mu22=float(MU[2, 2]),
-    )
+def header(boundary="p p p", newton="on", h=1.0, repulsion=False):
+    model = model_for(VDW, "each", h=h, repulsion=repulsion)
+    coeffs = "\n".join(coeff_line(model, a, b) for a, b in ((1, 1), (1, 2), (2, 2)))
+    return HEADER.format(boundary=boundary, newton=newton, h=h, eos=VDW.fix_args(), coeffs=coeffs)
+
+
+def assert_repulsion_acts(pairs, types):
+    """Enough 1-1 and 1-2 pairs inside their repulsion cutoff for the term to matter."""
+    ti, tj = np.sort([types[pairs.i], types[pairs.j]], axis=0)
+    for a, b in ((1, 1), (1, 2)):
+        assert np.count_nonzero((ti == a) & (tj == b) & (pairs.r < REP_RC[a, b])) > 20
 
 
 def cluster(seed, natoms=300, radius=1.4, centre=5.0):
@@ -58,12 +63,15 @@ def cluster(seed, natoms=300, radius=1.4, centre=5.0):
     return x, v, types
 
 
-@pytest.mark.parametrize("newton,nprocs", [("on", 1), ("off", 1), ("on", 2), ("off", 2)])
-def test_isolated_cluster_total_force_is_zero(tmp_path, newton, nprocs):
+@pytest.mark.parametrize(
+    "newton,nprocs,repulsion",
+    [("on", 1, False), ("off", 1, False), ("on", 2, False), ("off", 2, False), ("on", 1, True), ("off", 2, True)],
+)
+def test_isolated_cluster_total_force_is_zero(tmp_path, newton, nprocs, repulsion):
     x, v, types = cluster(21)
     box = np.array([[0.0, 10.0]] * 3)
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    deck = header("f f f", newton) + """run 0
+    deck = header("f f f", newton, repulsion=repulsion) + """run 0
 write_dump all custom dump.txt id fx fy fz modify format float %.17g
 """
     run_lammps(deck, tmp_path, nprocs=nprocs)
@@ -73,9 +81,11 @@ write_dump all custom dump.txt id fx fy fz modify format float %.17g
     assert scale > 1.0, "forces too small for a meaningful check"
     assert np.all(total < 1e-10 * scale), (total, scale)
     # and the forces themselves are right (not e.g. all zero by symmetry)
-    model = model_for(VDW, "each")
+    model = model_for(VDW, "each", repulsion=repulsion)
     want = ref.evaluate(model, x, v, types, box=None)
     assert np.max(np.abs(f - want.force)) < 1e-10 * np.max(np.abs(want.force))
+    if repulsion:
+        assert_repulsion_acts(want.pairs, types)
 
 
 VIRIAL_DECK = """compute sa all stress/atom NULL virial
@@ -87,11 +97,14 @@ run 0
 """
 
 
-@pytest.mark.parametrize("newton,nprocs", [("on", 1), ("off", 1), ("off", 2)])
-def test_per_atom_virial_sums_to_global(tmp_path, newton, nprocs):
+@pytest.mark.parametrize(
+    "newton,nprocs,repulsion",
+    [("on", 1, False), ("off", 1, False), ("off", 2, False), ("on", 1, True), ("off", 2, True)],
+)
+def test_per_atom_virial_sums_to_global(tmp_path, newton, nprocs, repulsion):
     x, v, types, box = make_config(22, 1.0, natoms=350)
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    run = run_lammps(header("p p p", newton) + VIRIAL_DECK, tmp_path, nprocs=nprocs)
+    run = run_lammps(header("p p p", newton, repulsion=repulsion) + VIRIAL_DECK, tmp_path, nprocs=nprocs)
     t = run.thermo()
     volume = t["Volume"][0]
     assert volume == pytest.approx(3.3**3, rel=1e-14)
@@ -100,17 +113,21 @@ def test_per_atom_virial_sums_to_global(tmp_path, newton, nprocs):
     scale = np.max(np.abs(global_virial))
     np.testing.assert_allclose(per_atom, -global_virial, rtol=0.0, atol=1e-10 * scale)
 
-    result = ref.evaluate(model_for(VDW, "each"), x, v, types, box)
+    result = ref.evaluate(model_for(VDW, "each", repulsion=repulsion), x, v, types, box)
     want = result.virial
     np.testing.assert_allclose(global_virial, want, rtol=0.0, atol=1e-10 * np.max(np.abs(want)))
     # viscous forces are not central: the virial tensor is measurably asymmetric
     # (sum r_y F_x differs from the xy component sum r_x F_y)
     yx = 0.5 * np.sum(result.pairs.d[:, 1] * _pair_forces(result, v, types)[:, 0])
     assert abs(yx - want[3]) > 1e-6 * scale
+    if repulsion:
+        assert_repulsion_acts(result.pairs, types)
+        without = ref.evaluate(model_for(VDW, "each"), x, v, types, box).virial
+        assert np.max(np.abs(without - want)) > 1e-3 * scale
 
 
 def _pair_forces(result, v, types):
-    """Per ordered pair force vectors of the reference (pressure + cohesion + viscosity)."""
+    """Per ordered pair force vectors of the reference (pressure + cohesion + repulsion + viscosity)."""
     model = model_for(VDW, "each")
     p = result.pairs
     m = MASSES[types]
@@ -121,10 +138,11 @@ def _pair_forces(result, v, types):
     return result.central[:, None] * e + visc
 
 
-def test_pair_local_single(tmp_path):
+@pytest.mark.parametrize("repulsion", [False, True])
+def test_pair_local_single(tmp_path, repulsion):
     x, v, types, box = make_config(23, 1.0, natoms=120)
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    deck = header("p p p", "on") + """compute pl all pair/local dist eng force
+    deck = header("p p p", "on", repulsion=repulsion) + """compute pl all pair/local dist eng force
 compute ids all property/local patom1 patom2
 dump pairs all local 1 pairs.txt c_ids[1] c_ids[2] c_pl[1] c_pl[2] c_pl[3]
 dump_modify pairs format float %.17g
@@ -132,15 +150,18 @@ run 0
 """
     run_lammps(deck, tmp_path)
     rows = _read_local(tmp_path / "pairs.txt")
-    want = ref.evaluate(model_for(VDW, "each"), x, v, types, box)
+    model = model_for(VDW, "each", repulsion=repulsion)
+    want = ref.evaluate(model, x, v, types, box)
     p = want.pairs
     lookup = {}
     for k in range(p.i.size):
         lookup[(p.i[k] + 1, p.j[k] + 1)] = k
     assert len(rows) == p.i.size // 2, "pair/local must list each pair within the cutoff once"
-    model = model_for(VDW, "each")
     force_scale = np.max(np.abs(want.central))
-    energies = model.cohesion_energy(p.r, types[p.i], types[p.j])
+    energies = model.pair_energy(p.r, types[p.i], types[p.j])
+    if repulsion:
+        inside = model.repulsion_energy(p.r, types[p.i], types[p.j]) > 0.0
+        assert np.count_nonzero(inside) > 20
     energy_scale = np.max(np.abs(energies))
     for i, j, dist, eng, force in rows:
         k = lookup[(int(i), int(j))]

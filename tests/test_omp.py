@@ -12,7 +12,8 @@ largest component).
 
 Scenes: a drop on a constant-density wall (fixed z boundary, fix pfsph/dt,
 two atom types) and a periodic bulk box with displaced lattice sites; both
-EOSs, newton on and off.  The /omp styles are reached both ways LAMMPS
+EOSs, newton on and off; and a two-type bulk box with the short-range
+repulsion on two of its three type pairs.  The /omp styles are reached both ways LAMMPS
 offers: ``-sf omp -pk omp 2`` on the command line with the plain deck, and
 ``pair_style pfsph/omp`` / ``fix pfsph/density/omp`` with ``package omp
 N`` (N = 1 or 2) in the deck.  Then fix adapt (which finds the /omp style
@@ -22,6 +23,8 @@ without ``package omp``.
 """
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 import pytest
@@ -74,7 +77,27 @@ fix nve all nve
 timestep 0.005
 """
 
-SCENES = {"drop": DROP, "bulk": BULK}
+# BULK with 30 % of the atoms of type 2 and the short-range repulsion on the
+# 1-1 and 1-2 pairs (the displaced fcc sites have neighbours at 0.33 +- 0.05 h)
+BULK_REPULSION = """boundary p p p
+lattice fcc 39.2
+region box block 0 5 0 5 0 5
+create_box 2 box
+create_atoms 1 box
+set type 1 type/fraction 2 0.3 8124
+mass * 1.0
+displace_atoms all random 0.05 0.05 0.05 8123 units box
+velocity all create 0.05 4928 loop geom
+pair_style {pair} 1.0 cohesion shared
+pair_coeff 1 1 0.078 0.1 repulsion 2.0 0.4
+pair_coeff 1 2 0.06 0.1 repulsion 20.0 0.3
+pair_coeff 2 2 0.0 0.1
+fix dens all {dens} {eos}
+fix nve all nve
+timestep 0.005
+"""
+
+SCENES = {"drop": DROP, "bulk": BULK, "bulk_repulsion": BULK_REPULSION}
 
 OUTPUT = """compute pe all pe/atom
 compute st all stress/atom NULL
@@ -148,7 +171,8 @@ def assert_same(plain, other, label):
     assert max(worst.values()) < RTOL, (label, worst)
 
 
-CASES = [(scene, eos, newton) for scene in SCENES for eos in EOS for newton in ("on", "off")]
+CASES = [(scene, eos, newton) for scene in ("drop", "bulk") for eos in EOS for newton in ("on", "off")]
+CASES += [("bulk_repulsion", "vdw", "on"), ("bulk_repulsion", "linear", "off")]
 
 
 @pytest.mark.parametrize("scene,eos,newton", CASES, ids=["-".join(c) for c in CASES])
@@ -169,6 +193,12 @@ def test_omp_styles_match_plain(tmp_path, scene, eos, newton):
     frames = read_dump_frames(plain.path("dump.txt"))
     assert max_rel(frames[-1].vec("x", "y", "z"), frames[0].vec("x", "y", "z")) > 1e-6
     assert np.max(np.abs(frames[0].vec("fx", "fy", "fz"))) > 1e-3
+    if scene == "bulk_repulsion":
+        # and the repulsion is part of those forces
+        text = re.sub(r" repulsion \S+ \S+", "", deck(scene, eos, newton))
+        assert "repulsion" not in text
+        without = read_dump_frames(run(tmp_path / "without", text).path("dump.txt"))[0]
+        assert max_rel(without.vec("fx", "fy", "fz"), frames[0].vec("fx", "fy", "fz")) > 1e-2
 
 
 def test_two_ranks_times_two_threads(tmp_path):

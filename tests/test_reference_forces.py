@@ -11,6 +11,11 @@ all atoms for f/m) must be below 1e-10.  Thermo ``pe`` (with ``fix_modify
 energy no``: the cohesion energy only) and the fix scalar ``f_dens``
 (sum m u(rho)) are compared with the reference sums to 1e-10 relative, and
 with ``fix_modify energy yes`` pe must be their sum.
+
+The short-range repulsion (``pair_coeff I J s mu repulsion F0 rc``) is
+checked the same way, on for two of the three type pairs (so that the loop
+with the term also evaluates a pair without it), and an explicit F0 = 0
+must give the forces of a deck without the keyword bit for bit.
 """
 
 from __future__ import annotations
@@ -26,6 +31,10 @@ MASSES = np.array([0.0, 1.0, 1.5])
 # symmetric per-type-pair s and mu, all three pairs different
 S = np.array([[0, 0, 0], [0, 0.05, 0.08], [0, 0.08, 0.03]], dtype=float)
 MU = np.array([[0, 0, 0], [0, 0.10, 0.25], [0, 0.25, 0.05]], dtype=float)
+# short-range repulsion: amplitude F0 and cutoff rc (a distance) per type pair;
+# 1-1 and 1-2 on with different values, 2-2 off
+REP_F0 = np.array([[0, 0, 0], [0, 0.8, 3.0], [0, 3.0, 0.0]], dtype=float)
+REP_RC = np.array([[0, 0, 0], [0, 0.25, 0.3], [0, 0.3, 0.0]], dtype=float)
 
 VDW = ref.VdwEOS(kT=1.6, a=3.0, b=1.0 / 3.0, scale=40.0)
 LINEAR = ref.LinearEOS(c=2.0, rho0=10.0, p0=0.7)
@@ -50,10 +59,18 @@ def pair_style_line(model: ref.Model, keywords: bool) -> str:
     return " ".join(words)
 
 
-def build_deck(model, keywords=False, constant_rho=None, newton="on", rmass=False):
-    coeffs = "\n".join(
-        f"pair_coeff {a} {b} {float(S[a, b])!r} {float(MU[a, b])!r}" for a, b in ((1, 1), (1, 2), (2, 2))
-    )
+def coeff_line(model, a, b, zero_repulsion=False):
+    """pair_coeff for types a, b; the repulsion keyword where the model has one."""
+    line = f"pair_coeff {a} {b} {float(S[a, b])!r} {float(MU[a, b])!r}"
+    if model.rep_f0 is not None and model.rep_f0[a, b] > 0.0:
+        line += f" repulsion {float(model.rep_f0[a, b])!r} {float(model.rep_rc[a, b])!r}"
+    elif zero_repulsion:
+        line += " repulsion 0.0 0.3"
+    return line
+
+
+def build_deck(model, keywords=False, constant_rho=None, newton="on", rmass=False, zero_repulsion=False):
+    coeffs = "\n".join(coeff_line(model, a, b, zero_repulsion) for a, b in ((1, 1), (1, 2), (2, 2)))
     constant = f" constant wall {constant_rho!r}" if constant_rho is not None else ""
     # per-atom masses (the rmass code path): m = 1 + 0.5 sin(id)^2
     rmass_lines = (
@@ -130,7 +147,9 @@ def check_case(tmp_path, model, seed, keywords=False, constant_rho=None, nprocs=
     return want
 
 
-def model_for(eos, cohesion="shared", h=1.0, **kw):
+def model_for(eos, cohesion="shared", h=1.0, repulsion=False, **kw):
+    if repulsion:
+        kw.update(rep_f0=REP_F0, rep_rc=REP_RC)
     return ref.Model(h=h, eos=eos, s=S, mu=MU, masses=MASSES, cohesion=cohesion, **kw)
 
 
@@ -187,3 +206,37 @@ def test_reference_detects_wrong_cohesion_mode(tmp_path):
     each = ref.evaluate(model_for(VDW, "each"), x, v, types, box)
     shared = ref.evaluate(model_for(VDW, "shared"), x, v, types, box)
     assert max_rel_error(each.accel, shared.accel) > 1e-3
+
+
+@pytest.mark.parametrize("newton,nprocs", [("on", 1), ("off", 2)])
+def test_repulsion(tmp_path, newton, nprocs):
+    """The short-range repulsion on the 1-1 and 1-2 pairs (2-2 without)."""
+    model = model_for(VDW, "shared", repulsion=True)
+    want = check_case(tmp_path, model, seed=24, newton=newton, nprocs=nprocs)
+    x, v, types, box = make_config(24, model.h)
+    # the term is exercised: pairs inside rc for both pair types, and it changes the forces
+    p = want.pairs
+    ti, tj = np.sort([types[p.i], types[p.j]], axis=0)
+    for a, b in ((1, 1), (1, 2)):
+        assert np.count_nonzero((ti == a) & (tj == b) & (p.r < REP_RC[a, b])) > 40
+    without = ref.evaluate(model_for(VDW, "shared"), x, v, types, box)
+    assert max_rel_error(without.accel, want.accel) > 1e-2
+    assert abs(want.pair_energy - without.pair_energy) > 1e-2 * abs(without.pair_energy)
+
+
+def test_zero_repulsion_is_off(tmp_path):
+    """'repulsion 0.0 rc' on every pair gives the forces and energy of a deck without it, bit for bit."""
+    model = model_for(VDW, "each")
+    x, v, types, box = make_config(25, model.h)
+    out = {}
+    for label, zero in (("plain", False), ("zero", True)):
+        folder = tmp_path / label
+        folder.mkdir()
+        write_data(folder / "config.data", x, types, MASSES[1:], box, velocities=v)
+        run = run_lammps(build_deck(model, zero_repulsion=zero), folder)
+        assert ("repulsion 0.0 0.3" in (folder / "in.lmp").read_text()) == zero
+        out[label] = (read_dump(folder / "dump.txt"), run.thermo(0)["PotEng"][0])
+    (plain, pe_plain), (zero, pe_zero) = out["plain"], out["zero"]
+    for col in ("fx", "fy", "fz", "f_dens[1]", "f_dens[2]"):
+        np.testing.assert_array_equal(zero[col], plain[col])
+    assert pe_zero == pe_plain

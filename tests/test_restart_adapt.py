@@ -1,11 +1,15 @@
 """fix adapt on pair pfsph, restart files and data files.
 
 * ``fix adapt ... pair pfsph s`` goes through ``Pair::extract`` and
-  ``reinit``: forces and the cohesion energy follow the adapted s.
+  ``reinit``: forces and the cohesion energy follow the adapted s, and a
+  pair's short-range repulsion stays as pair_coeff set it;
+  ``fix adapt ... pair pfsph repulsion`` adapts the repulsion amplitude.
 * ``write_restart`` / ``read_restart`` (a new lmp process; pair style,
   settings and coefficients come from the restart file, fixes are given
   again) continues the trajectory exactly.
 * ``write_data ... pair ij`` / ``read_data`` restores every coefficient.
+  The 1-2 pair of these scenes has the short-range repulsion on, the others
+  not, so that both layouts of a pair's restart record are read.
 
 Note on viscosity and restarts: velocity Verlet evaluates the force of
 step n with the half-step velocity v(n-1/2), but the setup of a new run
@@ -50,15 +54,17 @@ dump_modify d sort id format float %.17g
 # fix adapt
 
 
-def _adapt_run(folder, s, adapt_to=None, steps=0, integrate=False):
-    text = HEAD + f"pair_style pfsph 1.0 cohesion shared\npair_coeff * * {s} 0.1\n" + DENS
+def _adapt_run(folder, s, adapt_to=None, steps=0, integrate=False, repulsion="", param="s", check=True):
+    text = HEAD + f"pair_style pfsph 1.0 cohesion shared\npair_coeff * * {s} 0.1{repulsion}\n" + DENS
     if adapt_to is not None:
-        text += f"variable ramp equal {adapt_to}\nfix ad all adapt 1 pair pfsph s 1 1 v_ramp\n"
+        text += f"variable ramp equal {adapt_to}\nfix ad all adapt 1 pair pfsph {param} 1 1 v_ramp\n"
     if integrate:
         text += "fix nve all nve\ntimestep 0.005\n"
     text += "thermo_style custom step pe\nthermo_modify format float %.17g\nthermo 1\n"
     text += DUMP + f"run {steps}\n"
-    run = run_lammps(text, folder)
+    run = run_lammps(text, folder, check=check, timeout=60)
+    if not check:
+        return run
     return run.thermo(), read_dump_frames(folder / "forces.txt")
 
 
@@ -92,6 +98,61 @@ def test_adapt_s_ramp_every_step(tmp_path):
     second_difference = f[2:] - 2.0 * f[1:-1] + f[:-2]
     assert np.abs(second_difference).max() < 1e-12 * np.abs(f).max()
     assert np.abs(f[-1] - f[0]).max() > 1e-3 * np.abs(f).max()
+
+
+# reaches the nearest neighbours of the fcc drop (0.33 h)
+REPULSION = " repulsion 1.0 0.4"
+
+
+def test_adapt_s_keeps_repulsion(tmp_path):
+    """Adapting s leaves the pair's repulsion in place: same as pair_coeff with the new s."""
+    t_adapt, f_adapt = _adapt_run(tmp_path / "adapt", 0.05, adapt_to="0.1", repulsion=REPULSION)
+    t_direct, f_direct = _adapt_run(tmp_path / "direct", 0.1, repulsion=REPULSION)
+    t_plain, f_plain = _adapt_run(tmp_path / "plain", 0.1)
+    f_a, f_d, f_p = (fr[0].vec("fx", "fy", "fz") for fr in (f_adapt, f_direct, f_plain))
+    scale = np.abs(f_d).max()
+    assert np.abs(f_a - f_d).max() / scale < 1e-12
+    assert t_adapt["PotEng"][0] == pytest.approx(t_direct["PotEng"][0], rel=1e-12)
+    # the repulsion matters here: without it forces and energy differ
+    assert np.abs(f_p - f_d).max() / scale > 1e-3
+    assert abs(t_plain["PotEng"][0] - t_direct["PotEng"][0]) > 1e-3 * abs(t_plain["PotEng"][0])
+
+
+def test_adapt_repulsion_amplitude_ramp(tmp_path):
+    """fix adapt ... repulsion ramps F0 from 0 (the loop without the term) upwards.
+
+    Atoms held fixed: pe and every force are affine in F0, across the switch
+    from the loop without the term (step 0, F0 = 0) to the one with it, and
+    the last step equals pair_coeff with that F0.
+    """
+    steps = 6
+    t, frames = _adapt_run(tmp_path / "ramp", 0.05, adapt_to="0.5*step", steps=steps,
+                           repulsion=" repulsion 0.0 0.4", param="repulsion")
+    t_direct, f_direct = _adapt_run(tmp_path / "direct", 0.05, repulsion=f" repulsion {0.5 * steps} 0.4")
+    pe = t["PotEng"]
+    assert len(pe) == steps + 1
+    np.testing.assert_allclose(np.diff(pe, 2), 0.0, atol=1e-12 * np.abs(pe).max())
+    assert pe[1] - pe[0] > 1e-4 * abs(pe[0])    # a repulsion raises the energy
+    f = np.array([fr.vec("fx", "fy", "fz") for fr in frames])
+    assert np.abs(f[2:] - 2.0 * f[1:-1] + f[:-2]).max() < 1e-12 * np.abs(f).max()
+    assert np.abs(f[-1] - f[0]).max() > 1e-3 * np.abs(f).max()
+    f_d = f_direct[0].vec("fx", "fy", "fz")
+    assert np.abs(f[-1] - f_d).max() < 1e-12 * np.abs(f_d).max()
+    assert pe[-1] == pytest.approx(t_direct["PotEng"][0], rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "repulsion,value,message",
+    [
+        ("", "1.0", "Pair pfsph repulsion amplitude 1 for types 1 1 has no cutoff"),
+        (" repulsion 1.0 0.4", "-1.0", "repulsion amplitude F0 for types 1 1 must be >= 0, not -1"),
+    ],
+    ids=["no_cutoff", "negative"],
+)
+def test_adapt_repulsion_bad_amplitude(tmp_path, repulsion, value, message):
+    run = _adapt_run(tmp_path, 0.05, adapt_to=value, repulsion=repulsion, param="repulsion", check=False)
+    assert run.returncode != 0
+    assert message in run.output
 
 
 def test_adapt_unknown_parameter_is_rejected(tmp_path):
@@ -140,7 +201,7 @@ write_data init.data nocoeff
 RESTART_PAIR = """
 pair_style pfsph 1.0 A 2.5 B -1.2 h1 0.7 h2 0.95 cohesion each
 pair_coeff 1 1 0.05 ${mu}
-pair_coeff 1 2 0.03 ${mu}
+pair_coeff 1 2 0.03 ${mu} repulsion 2.0 0.3
 pair_coeff 2 2 0.07 ${mu}
 """
 
@@ -227,6 +288,21 @@ def test_restart_with_viscosity_matches_split_run(restart_data, tmp_path):
     assert diff < 1e-4
 
 
+def test_restart_keeps_every_coefficient(restart_data, tmp_path):
+    """read_restart restores s, mu and the repulsion of the 1-2 pair (and none for the others)."""
+    shutil.copy(restart_data, tmp_path / "init.data")
+    run_lammps(FIRST, tmp_path, vars=dict(mu=0.2, n1=0, n2=0, out="first.txt"), name="first.in")
+    back = "comm_modify vel yes\nread_restart state.restart\n" + RESTART_FIXES + "write_data back.data pair ij\n"
+    run_lammps(back, tmp_path, name="back.in")
+    text = (tmp_path / "back.data").read_text()
+    block = text.split("PairIJ Coeffs")[1].split("Atoms")[0].split()    # "# pfsph" first
+    assert " ".join(block[2:]) == (
+        "1 1 0.050000000000000003 0.20000000000000001 "
+        "1 2 0.029999999999999999 0.20000000000000001 repulsion 2 0.29999999999999999 "
+        "2 2 0.070000000000000007 0.20000000000000001"
+    ), block
+
+
 # ---------------------------------------------------------------------------
 # write_data / read_data
 
@@ -261,7 +337,8 @@ def test_write_data_pair_ij_restores_coefficients(restart_data, tmp_path):
     run_lammps(DATA_WRITE, tmp_path, vars={"mu": 0.2, "pairmode": "ij"}, name="write.in")
     text = (tmp_path / "state.data").read_text()
     assert "PairIJ Coeffs" in text
-    assert "1 2 0.029999999999999999 0.20000000000000001" in text
+    assert "\n1 2 0.029999999999999999 0.20000000000000001 repulsion 2 0.29999999999999999\n" in text
+    assert "\n1 1 0.050000000000000003 0.20000000000000001\n" in text
     run_lammps(DATA_READ, tmp_path, name="read.in")
     ref, back = read_dump(tmp_path / "ref.txt"), read_dump(tmp_path / "back.txt")
     assert np.array_equal(ref["id"], back["id"])
