@@ -52,12 +52,16 @@ CASES = {
     # a finer lattice of equal mass density: s_sf 0.025-0.045 is 0.05-0.09 of the plain wall's adhesion,
     # across the band 0.06-0.078 where the mean-field Young equation puts 60 deg to complete wetting
     "R2-fine-up": (R2, {"wall": "constant", "slist": FINE_UP, **FINE, **HELD}),
-    "R2-fine-down": (R2, {"wall": "constant", "slist": " ".join(reversed(FINE_UP.split())), **FINE, **HELD}),
-    "R2.5-fine-up": (R25, {"wall": "constant", "slist": FINE_UP, **FINE, **HELD}),
+    # receding from the last tight stage of R2-fine-up (0.0375: fluid in the top-layer hollows only)
+    "R2-fine-down": (R2, {"wall": "constant", "slist": "0.0375 0.035 0.0325 0.03 0.025", **FINE, **HELD}),
+    "R2.5-fine-up": (R25, {"wall": "constant", "slist": "0.025 0.03 0.035 0.0375 0.04", **FINE, **HELD}),
     # the paper's literal wall at its own s_ff, up to the paper's 40 and 25 deg s_sf (0.04, 0.05)
     "R2-summed-paper-up": (R2, {"slist": "0.01 0.02 0.03 0.04 0.05", **PAPER_SUMMED}),
     "R2-summed-paper-down": (R2, {"slist": "0.05 0.04 0.03 0.02 0.01", **PAPER_SUMMED}),
     "R2.5-summed-paper-up": (R25, {"slist": "0.01 0.02 0.03 0.04 0.05", **PAPER_SUMMED}),
+    # the over-dense wall 41 (P_wall = +2.2, tight up to 0.12): 60 deg at s_sf = 0.10 and a film at 0.12
+    # (docs/calibration.md 4.4); does any angle lie in between?
+    "R2-const41-up-gap": (R2, {"wall": "constant", "rhowall": 41.0, "slist": "0.10 0.105 0.11 0.115 0.12", **HELD}),
     # the summed wall with the calibrated s_ff
     "R2-summed-cal-up": (R2, {"wall": "summed", "slist": "0.01 0.02 0.04 0.06", **HELD}),
 }
