@@ -152,6 +152,18 @@ def make_scene(work: Path, radius: float, box: float, thickness: float, wall_den
     return work / "sessile.data"
 
 
+#: a stage whose fluid lies (99 %) within this height of the top wall layer is a film, not a drop, h
+FILM_HEIGHT = 1.0
+
+
+class FilmError(RuntimeError):
+    """The stage has no drop to measure: its fluid spread into a film (``measured``: leaks and height)."""
+
+    def __init__(self, message, measured):
+        super().__init__(message)
+        self.measured = measured
+
+
 def analyze_stage(dump: Path) -> dict:
     from pfsph.analysis.contact_angle import ContactAngle
     from pfsph.dumpio import open_dump
@@ -166,8 +178,16 @@ def analyze_stage(dump: Path) -> dict:
         z = fluid.positions[:, 2]
         leaks.append(int(np.count_nonzero(z < top)))
         depth = max(depth, float(top - z.min()))
-    out = {"frames": nf, "leak_max": max(leaks), "leak_last": leaks[-1], "leak_depth_max": depth}
-    ca = ContactAngle(u).run(start=max(nf // 2, nf - 10))  # second half, at most the last 1000 steps
+    # the drop's height in the last frame: 99th percentile of the fluid above the top wall layer
+    height = float(np.percentile(z - top, 99))
+    out = {"frames": nf, "leak_max": max(leaks), "leak_last": leaks[-1], "leak_depth_max": depth,
+           "height_last": height}
+    try:
+        ca = ContactAngle(u).run(start=max(nf // 2, nf - 10))  # second half, at most the last 1000 steps
+    except (IndexError, ValueError, RuntimeError) as exc:
+        if height < FILM_HEIGHT:  # no cap to fit: the drop spread into a film (complete wetting)
+            raise FilmError(f"no cap: a film, 99 % of the fluid within {height:.2f} h of the wall", out) from exc
+        raise
     r = ca.results
     out.update(theta_cap=float(np.mean(r.theta_cap)), theta_cap_std=float(np.std(r.theta_cap)),
                theta_sec=float(np.mean(r.theta_mean)), theta_sec_std=float(np.std(r.theta_sections)),
@@ -232,6 +252,8 @@ def run_case(name: str, spec=None, table: ResultsTable = TABLE) -> None:
             try:
                 row.update(analyze_stage(dump))
                 row["status"] = status
+            except FilmError as exc:  # complete wetting: contact angle 0
+                row.update(exc.measured, theta_cap=0.0, status=f"film: {exc}")
             except Exception as exc:  # failure of the measurement is a result (e.g. drop spread off)
                 row["status"] = f"analysis failed: {type(exc).__name__}: {exc}"
         table.append(row)

@@ -41,6 +41,7 @@ TABLE = ResultsTable(ca.PATHS.results / "low_angles.csv")
 
 HELD = {**ca.STATIONARY, **ca.CALIBRATED}
 FINE = {"wall_density": 78.4, "wall_mass": 0.5}
+REP = {"rep": 10, "rrep": 0.25}
 FINE_UP = "0.025 0.03 0.0325 0.035 0.0375 0.04 0.045"
 #: the paper's s_ff = 0.05 with its slab sigma (0.131) choosing g for Bo = 1, the summed wall
 PAPER_SUMMED = {"wall": "summed", "s": 0.05, "sigma": 0.131, **ca.STATIONARY}
@@ -62,16 +63,55 @@ CASES = {
     # the over-dense wall 41 (P_wall = +2.2, tight up to 0.12): 60 deg at s_sf = 0.10 and a film at 0.12
     # (docs/calibration.md 4.4); does any angle lie in between?
     "R2-const41-up-gap": (R2, {"wall": "constant", "rhowall": 41.0, "slist": "0.10 0.105 0.11 0.115 0.12", **HELD}),
+    # the plain lattice with the pair style's short-range fluid-wall repulsion (F0 = 10, rc = 0.25 h:
+    # closes the top-layer hollows, docs/model.md section 6), through the s_sf where the plain wall leaks
+    "R2-rep10-up": (R2, {"wall": "constant", "slist": "0.06 0.07 0.08 0.09 0.10 0.11 0.12", **REP, **HELD}),
+    "R2-rep10-down": (R2, {"wall": "constant", "slist": "0.12 0.11 0.10 0.09 0.08 0.07 0.06", **REP, **HELD}),
+    "R2.5-rep10-up": (R25, {"wall": "constant", "slist": "0.06 0.07 0.08 0.09 0.10 0.11 0.12", **REP, **HELD}),
     # the summed wall with the calibrated s_ff
     "R2-summed-cal-up": (R2, {"wall": "summed", "slist": "0.01 0.02 0.04 0.06", **HELD}),
 }
+
+
+def relabel_films() -> int:
+    """Rows of stages whose measurement failed because the drop had spread into a film: measured again
+    (leaks, height) and labelled ``film`` with theta_cap = 0, as ``contact_angle.run_case`` now does."""
+    import csv
+
+    rows = TABLE.rows()
+    changed = 0
+    for row in rows:
+        if not str(row.get("status", "")).startswith("analysis failed"):
+            continue
+        dump = ca.PATHS.runs / TABLE.name / row["case"] / f"sessile.s{row['name'].split('@')[1]}.dump"
+        try:
+            ca.analyze_stage(dump)
+        except ca.FilmError as exc:
+            row.update({k: str(v) for k, v in exc.measured.items()}, theta_cap="0.0", status=f"film: {exc}")
+            changed += 1
+        except Exception:
+            pass
+    if changed:
+        fields = list(dict.fromkeys(k for row in rows for k in row))
+        tmp = TABLE.path.with_suffix(".tmp")
+        with open(tmp, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=fields)
+            w.writeheader()
+            w.writerows(rows)
+        tmp.replace(TABLE.path)
+    return changed
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--only", nargs="*", help="case names to run (default: all)")
     p.add_argument("--list", action="store_true")
+    p.add_argument("--relabel-films", action="store_true",
+                   help="measure again the rows whose analysis failed and label those that are films")
     args = p.parse_args(argv)
+    if args.relabel_films:
+        print(f"{relabel_films()} rows relabelled as films")
+        return 0
     have = {row["case"] for row in TABLE.rows()}
     if args.list:
         for k, v in CASES.items():
