@@ -92,7 +92,7 @@ def test_rough_wall_bad_parameters():
 
 def test_prewet_film_mass_per_area():
     w = scene.flat_wall(8.0, 8.0)
-    wet = scene.prewet(w, 0.4, seed=3)
+    wet = scene.prewet(w, 0.4, seed=3, placement="random")
     film = wet.positions[wet.types == 1]
     assert len(film) == pytest.approx(39.2 * 0.4 * 64, abs=1)
     above = film[:, 2] - w.metadata["wall_top"]
@@ -101,7 +101,7 @@ def test_prewet_film_mass_per_area():
 
 def test_prewet_rough_follows_surface():
     w = scene.rough_wall(8.0, 8.0, 0.5, 0.3, seed=1)
-    wet = scene.prewet(w, 0.3, seed=1)
+    wet = scene.prewet(w, 0.3, seed=1, placement="random")
     film = wet.positions[wet.types == 1]
     np.testing.assert_allclose(film[:, 2] - w.surface(film[:, 0], film[:, 1]), 0.15, atol=1e-9)
 
@@ -199,7 +199,10 @@ def test_declared_fields_are_set_and_carried():
     np.testing.assert_allclose(rough.height_map.max(), rough.metadata["wall_top"])
     wet = scene.prewet(rough, 0.3, density=35.0, seed=1)
     assert wet.height_map is rough.height_map and wet.density == rough.density
-    assert wet.film == {"thickness": 0.3, "density": 35.0, "layers": 1, "n_particles": wet.n_fluid, "seed": 1}
+    film = {k: v for k, v in wet.film.items() if k != "height"}
+    assert film == {"thickness": 0.3, "density": 35.0, "layers": 1, "n_particles": wet.n_fluid, "seed": 1,
+                    "placement": "lattice"}
+    assert 0 < wet.film["height"] < 0.3 + rough.metadata["parameters"]["rms"] * 6
     on = scene.place_droplet(wet, scene.droplet(radius=1.5, seed=2))
     assert on.film == wet.film and on.height_map is rough.height_map and on.density == rough.density
     # the drop rests one spacing of the wall's density above the film
@@ -219,3 +222,33 @@ def test_the_model_numbers_come_from_params():
     assert not hasattr(scene, "PAPER_DENSITY")
     d = scene.droplet(radius=2.0)
     assert d.metadata["parameters"]["density"] == params.NUMBER_DENSITY == d.density
+
+
+def test_prewet_lattice_layers_fill_from_the_bottom():
+    w = scene.flat_wall(8.0, 8.0)
+    nx, ny = w.metadata["parameters"]["grid"]
+    a, top = scene.spacing(), w.metadata["wall_top"]
+    for t, layers in ((0.2, 1), (0.3, 2), (0.5, 2), (0.9, 4)):
+        wet = scene.prewet(w, t, seed=4)
+        film = wet.positions[wet.types == 1]
+        assert len(film) == round(39.2 * t * 64) and wet.film["layers"] == layers
+        levels, counts = np.unique(np.round(film[:, 2] - top, 6), return_counts=True)
+        np.testing.assert_allclose(levels, (0.5 + np.arange(layers)) * a, atol=1e-6)
+        assert all(c == nx * ny for c in counts[:-1]) and counts[-1] <= nx * ny  # full layers, then the rest
+        # layer 0 in the hollows of the wall's top layer: no film particle right above a wall column
+        first = film[np.isclose(film[:, 2] - top, 0.5 * a)]
+        col = np.mod(first[:, :2] / [8.0 / nx, 8.0 / ny], 1.0)
+        np.testing.assert_allclose(np.minimum(col, 1 - col), 0.0, atol=1e-9)
+    # the seed chooses the sites of the partly filled layer only
+    one, two = scene.prewet(w, 0.5, seed=1), scene.prewet(w, 0.5, seed=2)
+    assert not np.array_equal(one.positions, two.positions)
+    np.testing.assert_array_equal(scene.prewet(w, 0.5, seed=1).positions, one.positions)
+    with pytest.raises(ParameterError, match="placement"):
+        scene.prewet(w, 0.3, placement="grid")
+
+
+def test_drop_on_a_lattice_film_clears_its_top_layer():
+    w = scene.prewet(scene.flat_wall(10.0, 10.0), 0.3, seed=0)  # 2 % of the film in a second layer at 0.44 h
+    d = scene.droplet(radius=2.0, seed=0, placement="random")
+    s = scene.place_droplet(w, d)
+    assert s.positions[-d.n_fluid:, 2].min() > w.metadata["wall_top"] + w.film["height"]

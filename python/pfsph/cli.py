@@ -170,7 +170,7 @@ def _refuse(args, dests, reason):
 
 # ----------------------------------------------------------------------------- scenes
 
-WALL_OPTIONS = ("box", "lz", "thickness", "prewet")
+WALL_OPTIONS = ("box", "lz", "thickness", "prewet", "film_placement")
 ROUGH_OPTIONS = ("hurst", "rms", "lambda_min", "lambda_max", "wall_seed")
 
 
@@ -190,8 +190,9 @@ def _wall(args, kind):
         wall = scene.rough_wall(lx, ly, args.hurst, args.rms, **common,
                                 **_given(args, "lambda_min", "lambda_max", seed="wall_seed"))
     if args.prewet is None:
+        _refuse(args, ("film_placement",), "only with --prewet (it places the film)")
         return wall
-    return scene.prewet(wall, args.prewet, **_given(args, "density", "seed"))
+    return scene.prewet(wall, args.prewet, **_given(args, "density", "seed", placement="film_placement"))
 
 
 def _cmd_scene_droplet(args):
@@ -272,8 +273,22 @@ def _cmd_film(args):
                        verbose=not args.quiet).run(**_frames(args))
     r = run.results
     _emit(args, {"dump": args.dump, "frames": run.n_frames, "film_fraction": r.film_fraction[-1],
-                 "mean_thickness": r.mean_thickness[-1], "coverage": r.coverage[-1],
+                 "mean_thickness": r.mean_thickness[-1], "median_thickness": r.median_thickness[-1],
+                 "max_thickness": r.max_thickness[-1], "coverage": r.coverage[-1],
+                 "trail_fraction": r.trail_fraction[-1], "n_leak": r.n_leak[-1],
                  "profile_x": r.profile_x, "profile": r.profile, "units": "h"}, run.table())
+
+
+def _cmd_film_stability(args):
+    from .analysis.film_stability import analyze_run
+
+    if not args.log:
+        print("warning: no --log: frame times are the dump's step numbers (fix pfsph/dt varies dt; give the "
+              "run's log)", file=sys.stderr)
+    run = analyze_run(args.dumps, args.log, verbose=not args.quiet, **_frames(args),
+                      **_given(args, "cell", "contact_height", "leak_depth", "pile_height", "covered_threshold",
+                               "min_patch", "confirm"))
+    _emit(args, {"dumps": args.dumps, "logs": args.log, **run.results.summary}, run.table())
 
 
 def _cmd_surface_tension(args):
@@ -592,6 +607,9 @@ def _add_wall_options(p, builder, box_required):
             help="wall depth below its surface (its lowest point, if rough), h; at least h")
     _option(g, "--prewet", type=float, metavar="T", feeds="scene:prewet:thickness",
             help="cover the wall with a fluid film of thickness T, h (the paper: 0.3-0.5)")
+    _option(g, "--film-placement", choices=["lattice", "random"], feeds="scene:prewet:placement",
+            help="the film's particles, with --prewet: layers on the wall's grid (runnable), or random x, y "
+                 "(for synthetic analyses: LAMMPS refuses its density peaks)")
 
 
 def _add_rough_options(p, required):
@@ -751,6 +769,34 @@ def _add_analysis_parsers(sub):
     p.add_argument("--csv", help="write one row per frame here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_sliding)
+    _add_film_stability_parser(ans)
+
+
+def _add_film_stability_parser(ans):
+    p = ans.add_parser("film-stability", help="does a film on a prewetted wall stay or break up: covered fraction, "
+                                              "dry holes, wet patches, verdict and breakup time "
+                                              "(inputs/film_stability.lmp, section 5, Fig. 12)",
+                       epilog="Example: pfsph analyze film-stability film.dump --log log.lammps --json film.json. "
+                              "After a resume: give both dumps and both logs (joined by step).")
+    p.add_argument("dumps", nargs="+", metavar="DUMP", help="the run's dump(s) (id type x y z ...)")
+    p.add_argument("--log", action="append", metavar="LOG",
+                   help="the run's LAMMPS log, for the frame times (fix pfsph/dt varies dt); repeat after a resume")
+    feeds = "analysis.film_stability:FilmStability"
+    for flag, param, kind, text in (
+            ("--cell", "cell", float, "edge of the cells of the wet map, h"),
+            ("--contact-height", "contact_height", float, "fluid this close above the wall's top layer wets a cell, h"),
+            ("--leak-depth", "leak_depth", float, "fluid deeper than this below the top layer is inside the wall, h"),
+            ("--pile-height", "pile_height", float, "fluid higher than this above the top layer has piled up, h"),
+            ("--covered-threshold", "covered_threshold", float, "a frame with less of the wall covered is broken"),
+            ("--min-patch", "min_patch", float, "smallest wet set counted as a patch, h^2"),
+            ("--confirm", "confirm", int, "broken frames in a row that make a breakup")):
+        _option(p, flag, type=kind, feeds=f"{feeds}:{param}", help=text)
+    for flag, text in (("--start", "first frame"), ("--stop", "stop before this frame"), ("--step", "frame stride")):
+        p.add_argument(flag, type=int, help=text)
+    p.add_argument("--json", help="write the summary JSON here instead of printing it")
+    p.add_argument("--csv", help="write one row per frame here")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_film_stability)
 
 
 def _add_passthrough(sub, name, help_text, func):

@@ -247,3 +247,92 @@ def plot_stability_map(x, y, status, xlabel, ylabel, ax=None, logx=False, logy=F
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=7)
     return fig
+
+
+def plot_film_stability(rows, frames=(), title=None, threshold=None):
+    """The film-stability map (Fig. 12 as a map) and the covered fraction of every film against time.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Rows of a film-stability table (``calibration/film_stability.py``): ``name``, ``s_sf``,
+        ``thickness``, ``verdict`` (``stable`` or ``broken``), ``breakup_after``, ``covered_min``,
+        ``leak_max``, ``high_fraction_last`` (fluid piled up above the second layer), ``theta0`` (the paper's
+        angle, or empty), ``paper`` (its statement, ``broken`` or ``-``).
+    frames : sequence of dict, optional
+        Frame rows (``run``, ``t_free``, ``covered``) for the right panel.
+    title : str, optional
+    threshold : float, optional
+        Covered fraction below which a frame is broken (default the classifier's).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    from .analysis.film_stability import COVERED_THRESHOLD
+
+    threshold = COVERED_THRESHOLD if threshold is None else threshold
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(13.5, 4.8), constrained_layout=True)
+    ssf = sorted({float(r["s_sf"]) for r in rows})
+    ts = sorted({float(r["thickness"]) for r in rows})
+    col = {s: i for i, s in enumerate(ssf)}
+    theta = {float(r["s_sf"]): r.get("theta0") for r in rows}
+    paper = [col[s] for s in ssf if any(r.get("paper") == "broken" and float(r["s_sf"]) == s for r in rows)]
+    if paper:
+        ax.axvspan(min(paper) - 0.5, max(paper) + 0.5, color="tab:red", alpha=0.08, lw=0)
+        ax.text(np.mean(paper), max(ts) + 0.075, "paper: films break up (θ0 ≥ 60°, Fig. 12)", ha="center",
+                fontsize=8, color="tab:red")
+    rest = [col[s] for s in ssf if col[s] not in paper]
+    if rest:
+        ax.text(np.mean(rest), max(ts) + 0.075, "no calibrated angle (< 60°, leaky wall);\n"
+                "paper: films stay at 25-40°", ha="center", fontsize=7, color="0.3")
+    for r in rows:
+        x, y = col[float(r["s_sf"])], float(r["thickness"])
+        broken = r.get("verdict") == "broken"
+        ax.scatter([x], [y], s=110, marker="X" if broken else "o", c="tab:red" if broken else "tab:green",
+                   edgecolors="k", linewidths=0.5, zorder=3)
+        if broken and r.get("breakup_after") not in ("", None):
+            note = f"t_b = {float(r['breakup_after']):.3g}"
+        else:
+            note = f"covered ≥ {float(r['covered_min']):.2f}" if r.get("covered_min") not in ("", None) else ""
+        high = float(r.get("high_fraction_last") or 0)
+        if not broken and high > 0.02:  # the wall stays wet, but fluid has piled up on it
+            note += f"\npiled up {100 * high:.0f} %"
+        leak = int(float(r.get("leak_max") or 0))
+        if leak:
+            note += f"\nleak {leak}"
+        ax.annotate(note, (x, y), xytext=(9, -3), textcoords="offset points", fontsize=7, va="top")
+    ax.set_xticks(range(len(ssf)))
+    ax.set_xticklabels([f"{s:g}\n" + (f"θ0 = {float(theta[s]):g}°" if theta[s] not in ("", None) else "θ0: –")
+                        for s in ssf])
+    ax.set_xlim(-0.5, len(ssf) - 0.5)
+    ax.set_yticks(ts)
+    ax.set_ylim(min(ts) - 0.08, max(ts) + 0.16)
+    ax.set_xlabel("s_sf (calibrated θ0)")
+    ax.set_ylabel("film thickness T / h (mass-equivalent)")
+    ax.scatter([], [], marker="o", c="tab:green", edgecolors="k", label="stable")
+    ax.scatter([], [], marker="X", c="tab:red", edgecolors="k", label="broken (t_b: breakup after the free start)")
+    ax.legend(fontsize=7, loc="lower left")
+    styles = {t: ls for t, ls in zip(ts, ("-", "--", ":", "-."))}
+    cmap = plt.get_cmap("viridis")
+    runs = {r["name"]: r for r in rows}
+    for name, r in runs.items():
+        pts = [(float(f["t_free"]), float(f["covered"])) for f in frames if f.get("run") == name]
+        if not pts:
+            continue
+        t, c = np.array(pts).T
+        k = col[float(r["s_sf"])]
+        bx.plot(t, c, ls=styles[float(r["thickness"])], color=cmap(k / max(1, len(ssf) - 1)), lw=1.2,
+                label=f"s_sf {float(r['s_sf']):g}, T {float(r['thickness']):g}")
+    bx.axhline(threshold, color="0.4", ls="--", lw=0.8)
+    bx.text(0.0, threshold, f" threshold {threshold:g}", va="bottom", fontsize=7, color="0.3")
+    bx.set_xlabel("time since the free start (model units)")
+    bx.set_ylabel("covered fraction of the wall")
+    bx.set_ylim(-0.02, 1.05)
+    if bx.lines:
+        bx.legend(fontsize=6, ncol=1, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig

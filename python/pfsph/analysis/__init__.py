@@ -10,6 +10,7 @@ Modules, one per measurement:
 * :mod:`~pfsph.analysis.contact_angle` -- spherical-cap fit and the paper's cross-section method
 * :mod:`~pfsph.analysis.kinematics` -- main drop, centre of mass, front/rear, velocity
 * :mod:`~pfsph.analysis.film` -- films left on the wall
+* :mod:`~pfsph.analysis.film_stability` -- films on prewetted walls: covered fraction, holes, patches, breakup
 * :mod:`~pfsph.analysis.surface_tension` -- virial pressure (eq. 25) and Young-Laplace sigma
 * :mod:`~pfsph.analysis.sliding` -- sliding drops: velocity plateau, Ca, Bo sin(alpha), Re, footprint, trail
 * :mod:`~pfsph.analysis.dimensionless` -- Bo, Bo', Ca, Re, capillary length, scaling fits
@@ -25,7 +26,8 @@ Submodules are imported on first use so that ``import pfsph.analysis`` is cheap.
 
 import importlib
 
-_SUBMODULES = ("contact_angle", "kinematics", "film", "surface_tension", "dimensionless", "critical", "sliding",
+_SUBMODULES = ("contact_angle", "kinematics", "film", "film_stability", "surface_tension",
+               "dimensionless", "critical", "sliding",
                "structure", "drop", "base", "synthetic")
 
 

@@ -241,7 +241,8 @@ def _thermo(path):
     Read line by line, not with ``lammps.formats.LogFile``, which keeps a run only once its
     ``Loop time`` line is written: the last run of a killed log would be lost.  A thermo block is
     the lines after a ``Step ...`` header that hold one number per column; a line cut off by the
-    kill is not one.
+    kill is not one; a ``WARNING:`` line between two of them (fix pfsph/check's leak warnings) is
+    skipped and does not end the block.
     """
     from ..dumpio import _existing_file
 
@@ -255,6 +256,8 @@ def _thermo(path):
                 cols = (words.index("Step"), words.index("Time"), len(words)) if "Time" in words else None
                 continue
             if cols is None:
+                continue
+            if words[:1] == ["WARNING:"]:  # a fix's warning printed between two thermo lines
                 continue
             if len(words) != cols[2]:
                 cols = None

@@ -8,6 +8,10 @@ base plane -- the convention of :mod:`pfsph.analysis.contact_angle`.  A shear
 ``x -> x + k (z - z_base)`` tilts the cap like a drop on an inclined wall: for
 ``theta = 90`` its front (+x) angle is ``90 + atan(k)`` and its rear angle
 ``90 - atan(k)``.
+
+Films of known shape and mass: :func:`film_on_wall` (one full lattice layer with holes or patches cut
+out of it, for the film-stability classifier) and :func:`cap_with_film_patch` (a cap and a trailing
+film patch of known particle count, for the film analysis).
 """
 
 import numpy as np
@@ -122,3 +126,97 @@ def dump_table(positions, types, velocities=None, extra=None):
     if extra is not None:
         cols.append(np.asarray(extra).reshape(n, -1))
     return np.column_stack(cols)
+
+
+def _monolayer_sites(wall, density):
+    """Hollow sites of a flat wall's top layer (the first layer of a lattice film) and their height."""
+    from ..scene.compose import FILM_BASE
+
+    nx, ny = wall.metadata["parameters"]["grid"]
+    lx, ly = wall.lengths[:2]
+    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    xy = np.column_stack([ii.ravel() * lx / nx, jj.ravel() * ly / ny])
+    return xy, wall.metadata["wall_top"] + FILM_BASE * spacing(density)
+
+
+def film_on_wall(lx, ly, keep=None, lift=None, density=NUMBER_DENSITY, wall_thickness=1.0, lz=6.0):
+    """One full lattice layer of film on a flat wall, kept only where ``keep(x, y)`` is True.
+
+    The film is the first layer of :func:`pfsph.scene.prewet`'s lattice (one particle per hollow
+    of the wall's top layer, a mass-equivalent thickness of one spacing ``a``); ``keep`` cuts holes
+    or patches of known shape out of it.  With ``lift`` the particles cut out are not removed but
+    lifted by ``lift`` above their sites (fluid gathered off the wall), so that films of different
+    shapes have the same particles, in the same order, and make the frames of one dump.
+
+    Parameters
+    ----------
+    lx, ly : float
+        Box lengths, h.
+    keep : callable, optional
+        ``keep(x, y) -> bool array``: which sites hold a particle (default all).
+    lift : float, optional
+        Height by which the particles of the other sites are lifted, h (default: they are removed).
+    density : float, optional
+        Number density of wall and film, 1/h^3.
+    wall_thickness, lz : float, optional
+        Wall thickness and box height, h.
+
+    Returns
+    -------
+    dict
+        ``positions``, ``types``, ``box`` (as :func:`spherical_cap`), ``n_film`` (particles on the
+        wall), ``n_sites`` (sites of a full layer) and ``wall_top``.
+    """
+    wall = flat_wall(lx, ly, thickness=wall_thickness, density=density, lz=lz)
+    xy, z = _monolayer_sites(wall, density)
+    mask = np.ones(len(xy), bool) if keep is None else np.asarray(keep(xy[:, 0], xy[:, 1]), dtype=bool)
+    if lift is None:
+        film = np.column_stack([xy[mask], np.full(int(mask.sum()), z)])
+    else:
+        film = np.column_stack([xy, np.where(mask, z, z + float(lift))])
+    pos = np.vstack([wall.positions, film])
+    types = np.concatenate([np.full(len(wall.positions), WALL_TYPE), np.full(len(film), FLUID_TYPE)])
+    return {"positions": pos, "types": types, "box": wall.box.copy(), "n_film": int(mask.sum()),
+            "n_sites": int(len(xy)), "wall_top": wall.metadata["wall_top"]}
+
+
+def cap_with_film_patch(theta_deg, volume, patch, box_xy, density=NUMBER_DENSITY, seed=0):
+    """A spherical cap (:func:`spherical_cap`, jittered lattice) and a film patch of known particle count.
+
+    The patch is one full lattice layer (:func:`film_on_wall`) on the rectangle ``patch`` of the wall,
+    a trailing film of known mass left behind a drop.
+
+    Parameters
+    ----------
+    theta_deg, volume : float
+        Contact angle (degrees) and volume (h^3) of the cap, centred in the box.
+    patch : tuple of float
+        ``(x0, x1, y0, y1)``: the film's rectangle on the wall, h (it must not reach under the cap).
+    box_xy : float
+        Edge of the square periodic box, h.
+    density : float, optional
+        Number density, 1/h^3.
+    seed : int, optional
+        Seed of the cap's lattice.
+
+    Returns
+    -------
+    dict
+        As :func:`spherical_cap`, plus ``n_cap`` and ``n_patch`` (particles of the cap and of the film).
+    """
+    cap = spherical_cap(theta_deg, volume, density=density, seed=seed, box_xy=box_xy)
+    x0, x1, y0, y1 = patch
+    wall = flat_wall(box_xy, box_xy, density=density, lz=cap["box"][2, 1])
+    xy, z = _monolayer_sites(wall, density)
+    inside = (xy[:, 0] >= x0) & (xy[:, 0] < x1) & (xy[:, 1] >= y0) & (xy[:, 1] < y1)
+    film = np.column_stack([xy[inside], np.full(int(inside.sum()), z)])
+    d = np.hypot(film[:, 0] - cap["center"][0], film[:, 1] - cap["center"][1])
+    reach = cap["radius"] if theta_deg > 90 else cap["base_radius"]
+    if np.any(d < reach + 0.5):
+        raise ParameterError(f"the film patch {patch} reaches under the cap (base radius {reach:.2f} h)")
+    n_cap = int(np.count_nonzero(cap["types"] == FLUID_TYPE))
+    out = dict(cap)
+    out["positions"] = np.vstack([cap["positions"], film])
+    out["types"] = np.concatenate([cap["types"], np.full(len(film), FLUID_TYPE)])
+    out.update(n_cap=n_cap, n_patch=int(len(film)))
+    return out

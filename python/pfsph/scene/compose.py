@@ -13,25 +13,77 @@ import numpy as np
 from ..errors import check_positive, EmptyClusterError, ParameterError
 from ..params import H, NUMBER_DENSITY, spacing
 from .core import FLUID, Scene
+from .walls import column_grid
 
 
-def prewet(wall, thickness, density=NUMBER_DENSITY, seed=0):
+#: Height of the first lattice film layer above the wall's top particles, in particle spacings a (0.147 h
+#: at n = 39.2): a full layer there starts at a mean summed density of 38.3 (rho0 = 39.2, largest 43.7,
+#: below the van der Waals singularity scale/b = 51); at 0.1 h the largest is 47.3, and random x, y at
+#: 0.15 h reach 51.9, where fix pfsph/density stops at step 0 (docs/films_roughness.md, "Films").
+FILM_BASE = 0.5
+
+
+def _lattice_film(wall, count, n, seed):
+    """``count`` film particles on the wall's column grid, layer by layer from the bottom (see :func:`prewet`)."""
+    meta = wall.metadata.get("parameters", {})
+    lx, ly = wall.lengths[:2]
+    if "grid" in meta:
+        nx, ny = (int(v) for v in meta["grid"])
+        ax, ay = lx / nx, ly / ny
+    else:
+        nx, ny, ax, ay, _ = column_grid(lx, ly, wall.density or n)
+    a = spacing(n)
+    x0, y0 = wall.box[0, 0], wall.box[1, 0]
+    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    # column tops, and the highest top of the 3 x 3 columns around each column (periodic)
+    tops = np.asarray(wall.surface(x0 + (ii + 0.5) * ax, y0 + (jj + 0.5) * ay), dtype=float).reshape(nx, ny)
+    around = np.max([np.roll(np.roll(tops, di, 0), dj, 1) for di in (-1, 0, 1) for dj in (-1, 0, 1)], axis=0)
+    # hollow sites (i ax, j ay): the highest of the four columns around them
+    hollow = np.max([np.roll(np.roll(tops, di, 0), dj, 1) for di in (0, 1) for dj in (0, 1)], axis=0)
+    rng = np.random.default_rng(seed)
+    chunks, left, k = [], int(count), 0
+    while left > 0:
+        off, base = (0.0, hollow) if k % 2 == 0 else (0.5, around)
+        xy = np.column_stack([x0 + (ii.ravel() + off) * ax, y0 + (jj.ravel() + off) * ay])
+        z = base.ravel() + (FILM_BASE + k) * a
+        take = min(left, len(xy))
+        pick = np.sort(rng.choice(len(xy), take, replace=False)) if take < len(xy) else np.arange(take)
+        chunks.append(np.column_stack([xy[pick], z[pick]]))
+        left -= take
+        k += 1
+    return np.vstack(chunks), k
+
+
+def prewet(wall, thickness, density=NUMBER_DENSITY, seed=0, placement="lattice"):
     """Add a fluid film of given thickness on top of any wall.
 
-    The film carries ``density * thickness`` particles per unit wall area, in
-    ``max(1, round(thickness / a))`` layers that follow the wall's surface at
-    heights ``(k + 1/2) * thickness / layers`` above it, at random x, y.
+    The film carries ``round(density * thickness * area)`` particles, a mass-equivalent thickness
+    ``thickness``.  Two placements:
+
+    * ``"lattice"`` (runnable as it is): layers on the wall's column grid, filled from the bottom.
+      Layer 0 holds one particle per hollow of the wall's top layer (the corner of four columns,
+      ``(i a_x, j a_y)``), ``FILM_BASE * a`` above the highest of those columns; layer 1 sits above the
+      columns, stacked into the hollows of layer 0, one spacing ``a`` higher, and so on.  A full layer
+      is a mass-equivalent thickness of ``1 / (n a_x a_y) = a`` (0.294 h at n = 39.2): a 0.3 h film is
+      one full layer plus 2 % in the next, a 0.5 h film a full layer and 72 % of the next.  The sites of
+      the top, partly filled layer are drawn at random (``seed``).
+    * ``"random"``: ``max(1, round(thickness / a))`` layers that follow the wall's surface at heights
+      ``(k + 1/2) * thickness / layers`` above it, at random x, y.  Pairs closer than ``a`` give summed
+      densities beyond the singularity of the van der Waals EOS (51 at the calibrated scale): LAMMPS
+      refuses such a film at step 0.  For analyses of synthetic films only.
 
     Parameters
     ----------
     wall : Scene
         A scene with a wall (from :func:`~pfsph.scene.flat_wall` or :func:`~pfsph.scene.rough_wall`).
     thickness : float
-        Film thickness, h (paper: 0.3-0.5 h).
+        Film thickness (mass-equivalent), h (paper: 0.3-0.5 h).
     density : float, optional
         Number density of the film, 1/h^3.
     seed : int, optional
-        Seed of the film positions.
+        Seed of the film positions (of the sites of the partly filled layer, for ``"lattice"``).
+    placement : {"lattice", "random"}, optional
+        See above.
 
     Returns
     -------
@@ -44,15 +96,23 @@ def prewet(wall, thickness, density=NUMBER_DENSITY, seed=0):
     t = check_positive("film thickness", thickness)
     n = check_positive("density", density)
     lx, ly = wall.lengths[:2]
-    layers = max(1, int(round(t / spacing(n))))
-    per_layer = int(round(n * t * lx * ly / layers))
-    rng = np.random.default_rng(seed)
-    chunks = []
-    for k in range(layers):
-        xy = rng.random((per_layer, 2)) * [lx, ly] + wall.box[:2, 0]
-        zk = wall.surface(xy[:, 0], xy[:, 1]) + (k + 0.5) * t / layers
-        chunks.append(np.column_stack([xy, zk]))
-    film = np.vstack(chunks)
+    if placement == "lattice":
+        count = int(round(n * t * lx * ly))
+        if count < 1:
+            raise ParameterError(f"a film of thickness {t} h on {lx:g} x {ly:g} h holds no particle")
+        film, layers = _lattice_film(wall, count, n, seed)
+    elif placement == "random":
+        layers = max(1, int(round(t / spacing(n))))
+        per_layer = int(round(n * t * lx * ly / layers))
+        rng = np.random.default_rng(seed)
+        chunks = []
+        for k in range(layers):
+            xy = rng.random((per_layer, 2)) * [lx, ly] + wall.box[:2, 0]
+            zk = wall.surface(xy[:, 0], xy[:, 1]) + (k + 0.5) * t / layers
+            chunks.append(np.column_stack([xy, zk]))
+        film = np.vstack(chunks)
+    else:
+        raise ParameterError(f"film placement must be 'lattice' or 'random', got {placement!r}")
     if film[:, 2].max() >= wall.box[2, 1]:
         raise ParameterError("the film does not fit below the top of the box")
     meta = dict(wall.metadata)
@@ -62,7 +122,8 @@ def prewet(wall, thickness, density=NUMBER_DENSITY, seed=0):
                  wall.box.copy(), dict(wall.masses), meta, wall.surface,
                  height_map=wall.height_map, density=wall.density,
                  film={"thickness": t, "density": n, "layers": layers, "n_particles": int(len(film)),
-                       "seed": seed})
+                       "seed": seed, "placement": placement,
+                       "height": float(np.max(film[:, 2] - wall.surface(film[:, 0], film[:, 1])))})
 
 
 def place_droplet(wall, drop, x=None, y=None, gap=0.0, clearance=None, lz=None):
@@ -115,8 +176,8 @@ def place_droplet(wall, drop, x=None, y=None, gap=0.0, clearance=None, lz=None):
     xs = dpos[:, 0] + cx
     ys = dpos[:, 1] + cy
     base = wall.surface(xs, ys)
-    if wall.film:
-        base = base + wall.film["thickness"]
+    if wall.film:  # above the film's highest particle (a lattice film's top layer may exceed its thickness)
+        base = base + max(wall.film["thickness"], wall.film.get("height", 0.0))
     shift = np.max(base - dpos[:, 2]) + clearance + gap
     placed = np.column_stack([xs, ys, dpos[:, 2] + shift])
     positions, types = wall.positions, wall.types

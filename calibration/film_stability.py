@@ -1,0 +1,299 @@
+"""The film-stability map (paper section 5, Fig. 12 as a measured map): films on prewetted flat walls.
+
+    .venv/bin/python calibration/film_stability.py SIZE [--only NAME ...] [--list] [--figures]
+    pfsph campaign run film-stability SIZE [--list]
+
+Every point is one run of ``inputs/film_stability.lmp``: a flat 1 h wall of ``box`` x ``box`` h
+covered by a lattice film of mass-equivalent thickness T (``pfsph.scene.prewet``, its default
+placement), no drop, the calibrated set (s_ff = 0.078, constant wall 39.2), mu = 0.03 (the paper's
+Fig. 12), no gravity, at one s_sf; the deck's settling stage (400 steps with a drag) and then the
+free film up to model time ``tmax`` (or ``steps``).  The free stage's dump is classified by
+:class:`pfsph.analysis.film_stability.FilmStability` (its defaults: wet cells of 0.5 h, broken below
+a covered fraction of 0.9 or with two patches, for two frames in a row): ``verdict``,
+``breakup_time`` (model time of the log) and ``breakup_after`` (since the start of the free stage).
+
+The grid: s_sf in {0.01, 0.035, 0.06} (the calibrated 110, 80 and 60 deg,
+:data:`pfsph.params.S_SF_FOR_PAPER_THETA`) and {0.08, 0.10} beyond the last calibrated angle, where
+the constant-density wall lets fluid into its top layer (docs/calibration.md section 4.4: the
+``leak_*`` columns), times T in {0.3, 0.4, 0.5} h (the paper's 0.3-0.5 h; 0.3 h is also the value
+``results/films/trailing_films.csv`` recommends; run in the order 0.3, 0.5, 0.4).  ``paper`` is the
+paper's statement for the angle: broken for theta0 >= 60 deg; the paper's stable 25-40 deg have no
+calibrated s_sf.
+
+Sizes: ``smoke`` (box 4 h, T = 0.5 h, s_sf 0.01 and 0.06, 800 free steps: about 2 core-s; used by
+``tests/test_film_stability.py``) and ``laptop`` (box 12 h, the whole grid, up to t = 400).  Rows go to
+``results/films/film_stability_<SIZE>.csv`` with ``wall_s`` and ``core_s`` (CPU seconds of LAMMPS) per
+run, and the frames of every run (covered fraction, patches, largest hole, highest fluid) to
+``results/films/film_stability_<SIZE>_frames.csv``; runs already in the table are not run again, a run
+killed mid-way resumes from its last restart file (``wall_s``, ``core_s``: the attempts that finished, from
+the run folder's ``cost.json``), and a run whose LAMMPS part finished is only measured again.  Run
+folders: ``runs/films/<SIZE>/<name>/`` (not committed).  ``--figures`` draws
+``results/films/figures/film_stability_<SIZE>.png`` from the tables.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import re
+import resource
+import shutil
+import sys
+from pathlib import Path
+
+from pfsph import params
+from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
+from pfsph.errors import UsageError
+
+ROOT = CampaignPaths.beside(__file__).root
+PATHS = CampaignPaths(root=ROOT, name="films")  # results/films/; runs under runs/films/
+DECK = "film_stability.lmp"
+MU, G, SEED = 0.03, 0.0, 7
+WALL_THICKNESS = 1.0
+SIZES = {
+    "smoke": {"box": 4.0, "lz": 6.0, "s_sf": (0.01, 0.06), "thickness": (0.5,),
+              "vars": {"relax": 400, "damp": 1.0, "steps": 800, "tmax": 0, "every": 50, "restart_every": 400}},
+    "laptop": {"box": 12.0, "lz": 8.0, "s_sf": (0.01, 0.035, 0.06, 0.08, 0.10), "thickness": (0.3, 0.5, 0.4),
+               "vars": {"relax": 400, "damp": 1.0, "steps": 60000, "tmax": 400, "every": 200,
+                        "restart_every": 2000}},
+}
+#: the paper's angle of each calibrated s_sf (the inverse of pfsph.params.S_SF_FOR_PAPER_THETA)
+THETA_OF = {s: theta for theta, s in params.S_SF_FOR_PAPER_THETA.items()}
+#: the frame columns of the frames table
+FRAME_COLUMNS = ("covered", "n_patches", "n_holes", "largest_hole", "largest_patch", "high_fraction", "mean_height",
+                 "max_height", "n_below", "n_leak")
+
+
+def paper_verdict(s_sf: float) -> str:
+    """The paper's statement for the angle s_sf stands for: broken for theta0 >= 60 deg, else '-' (none)."""
+    theta = THETA_OF.get(round(float(s_sf), 6))
+    return "broken" if theta is not None and theta >= 60 else "-"
+
+
+def points(size: str) -> list:
+    """The runs of ``size``, in the order they are run."""
+    if size not in SIZES:
+        raise UsageError(f"unknown size {size!r}: choose one of {', '.join(SIZES)}")
+    spec = SIZES[size]
+    return [{"name": f"ssf{s:g}_T{t:g}", "s_sf": s, "thickness": t, "theta0": THETA_OF.get(s, ""),
+             "paper": paper_verdict(s)} for t in spec["thickness"] for s in spec["s_sf"]]
+
+
+def make_scene(work: Path, box: float, lz: float, thickness: float, seed: int = SEED) -> Path:
+    """The prewetted wall of a point, written as ``work/film.data`` (with its JSON)."""
+    from pfsph import scene
+
+    work.mkdir(parents=True, exist_ok=True)
+    wet = scene.prewet(scene.flat_wall(box, box, thickness=WALL_THICKNESS, lz=lz), thickness, seed=seed)
+    data, _ = wet.write(work / "film.data")
+    return data
+
+
+def _cpu_children() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _restart_step(path: Path) -> int:
+    return int(re.search(r"\.(\d+)\.restart$", path.name).group(1))
+
+
+def _resume_order(path: Path) -> int:
+    """0 for the first run's log or dump, the step it resumed from for a resumed run's (``*.from<step>.*``)."""
+    m = re.search(r"\.from(\d+)\.", path.name)
+    return int(m.group(1)) if m else 0
+
+
+def _last_thermo(text: str) -> tuple:
+    """Last ``(step, time)`` of a log's thermo lines (Step and Time columns), or (None, None)."""
+    keys, last = None, (None, None)
+    for line in text.splitlines():
+        tokens = line.split()
+        if tokens[:1] == ["Step"]:
+            keys = tokens if "Time" in tokens else None
+            continue
+        if keys is None or len(tokens) != len(keys):
+            continue
+        try:
+            last = (int(float(tokens[keys.index("Step")])), float(tokens[keys.index("Time")]))
+        except ValueError:
+            keys = None
+    return last
+
+
+def write_frames(path: Path, name: str, rows: list) -> None:
+    """Put the frame rows of run ``name`` into the frames table ``path`` (CSV), replacing any it had."""
+    path = Path(path)
+    old = []
+    if path.is_file():
+        with open(path, newline="", encoding="utf-8") as fh:
+            old = [r for r in csv.DictReader(fh) if r.get("run") != name]
+    keys = list(rows[0]) if rows else (list(old[0]) if old else ["run"])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    with open(tmp, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.DictWriter(fh, fieldnames=keys)
+        writer.writeheader()
+        for r in old + rows:
+            writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items() if k in keys})
+    tmp.replace(path)
+
+
+def read_frames(path: Path) -> list:
+    """The rows of a frames table (empty if it does not exist)."""
+    path = Path(path)
+    if not path.is_file():
+        return []
+    with open(path, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, frames: Path | None = None,
+            timeout: float = 7200) -> dict:
+    """Run (or resume), classify and tabulate the point ``p`` of ``size``; returns its row.
+
+    ``runs``: the folder of the run folders (default ``runs/films/<size>/`` of the checkout); ``frames``: the
+    frames table (CSV, :func:`write_frames`; default none).
+    """
+    from pfsph.analysis.film_stability import analyze_run
+    from pfsph.dumpio import data_atom_count
+    from pfsph.run import LammpsRunError, run_deck
+
+    spec = SIZES[size]
+    work = (ROOT / "runs" / "films" / size if runs is None else Path(runs)) / p["name"]
+    data = work / "film.data"
+    logs = list(work.glob("log*.lammps")) if work.is_dir() else []
+    finished = data.is_file() and any("FILM DONE at step" in q.read_text(errors="replace") for q in logs)
+    restarts = sorted(work.glob("film.*.restart"), key=_restart_step) if work.is_dir() else []
+    if not finished and (not restarts or not data.is_file()):  # a fresh start
+        if work.is_dir():
+            shutil.rmtree(work)
+        data = make_scene(work, spec["box"], spec["lz"], p["thickness"])
+        restarts = []
+    deck = work / DECK  # a snapshot: LAMMPS re-reads the deck at every jump
+    if not deck.is_file():
+        shutil.copyfile(PATHS.inputs / DECK, deck)
+    variables = {**spec["vars"], "data": data.name, "s_sf": p["s_sf"], "mu": MU, "g": G, "seed": SEED + 1,
+                 "prefix": "film"}
+    resumed = None
+    log_name = "log.lammps"
+    if restarts and not finished:
+        resumed = _restart_step(restarts[-1])
+        variables["restart"] = restarts[-1].name
+        log_name = f"log.from{resumed}.lammps"
+    exit_code, output = 0, ""
+    cost_file = work / "cost.json"
+    cost = json.loads(cost_file.read_text()) if cost_file.is_file() else {"wall_s": 0.0, "core_s": 0.0, "attempts": 0}
+    if not finished:  # a run whose LAMMPS part finished (its row lost) is only measured again
+        cpu0 = _cpu_children()
+        with Timer() as t:
+            try:
+                output = run_deck(deck, work, variables=variables, timeout=timeout, log_name=log_name).output
+            except LammpsRunError as exc:
+                exit_code, output = 1, str(exc)
+        cost = {"wall_s": cost["wall_s"] + t.seconds, "core_s": cost["core_s"] + _cpu_children() - cpu0,
+                "attempts": cost["attempts"] + 1}
+        cost_file.write_text(json.dumps(cost) + "\n")
+    logs = sorted(work.glob("log*.lammps"), key=_resume_order)  # the first run's, then each resume's
+    dumps = sorted((d for d in work.glob("film*.dump") if not d.name.endswith(".joined.dump")), key=_resume_order)
+    text = "\n".join(q.read_text(errors="replace") for q in logs)
+    step, time_end = _last_thermo(text)
+    done = re.findall(r"^FILM DONE at step (\d+) time ([-+0-9.eE]+)", text, flags=re.M)
+    if done:  # fix halt ends a run between two thermo lines
+        step, time_end = int(done[-1][0]), float(done[-1][1])
+    row = {"name": p["name"], "size": size, "s_sf": p["s_sf"], "theta0": p["theta0"], "thickness": p["thickness"],
+           "mu": MU, "g": G, "box": spec["box"], "wall_thickness": WALL_THICKNESS, "seed": SEED,
+           **{k: spec["vars"][k] for k in ("relax", "damp", "tmax")}, "steps_max": spec["vars"]["steps"],
+           "particles": data_atom_count(data), "steps_run": step, "time_end": time_end,
+           "leak_warnings": len(re.findall(r"^WARNING: Fix pfsph/check", text, flags=re.M)),
+           "resumed_from_step": resumed if resumed is not None else "", "paper": p["paper"]}
+    free = re.findall(r"^FREE from step (\d+) time ([-+0-9.eE]+)", text, flags=re.M)
+    row["t_free"] = float(free[0][1]) if free else ""
+    if exit_code == 0 and dumps:
+        try:
+            run = analyze_run(dumps, logs)
+            s = run.results.summary
+            t0 = float(run.times[0])
+            row.update(status="ok", verdict=s["verdict"], breakup_time=s["breakup_time"],
+                       breakup_after=s["breakup_after"],
+                       **{k: s[k] for k in ("covered_first", "covered_min", "t_covered_min", "covered_last",
+                                            "n_patches_last", "n_patches_max", "n_holes_last", "largest_hole_last",
+                                            "largest_hole_max", "max_height_last", "mean_height_last",
+                                            "high_fraction_last", "high_fraction_max",
+                                            "below_max", "leak_max", "leak_last", "n_fluid", "frames",
+                                            "t_first", "t_last")},
+                       film_thickness=s["thickness"], **{f"th_{k}": v for k, v in s["thresholds"].items()})
+            if frames is not None:
+                r = run.results
+                write_frames(frames, p["name"], [{"run": p["name"], "frame": i, "time": float(run.times[i]),
+                                                  "t_free": float(run.times[i]) - t0,
+                                                  **{k: r[k][i].item() for k in FRAME_COLUMNS}}
+                                                 for i in range(run.n_frames)])
+        except Exception as exc:  # a failed measurement is a result
+            row["status"] = f"analysis failed: {type(exc).__name__}: {exc}"
+    else:
+        row["status"] = "run failed: " + (output.strip().splitlines()[-1][:300] if output.strip() else "no output")
+    row.update({"fluid_particles": row.get("n_fluid", ""), "wall_s": cost["wall_s"], "core_s": cost["core_s"],
+                "attempts": cost["attempts"], "cores": cores(), "deck": DECK})
+    table.append(row)
+    return row
+
+
+def _frames_table(size: str) -> Path:
+    return PATHS.results / f"film_stability_{size}_frames.csv"
+
+
+def figures(size: str) -> Path:
+    """Draw ``results/films/figures/film_stability_<size>.png`` from the tables; returns its path."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from pfsph.figures import plot_film_stability
+
+    table = PATHS.results / f"film_stability_{size}.csv"
+    if not table.is_file():
+        raise UsageError(f"no table {table}: run the size first")
+    rows = [r for r in ResultsTable(table).rows() if r.get("status") == "ok"]
+    frames = read_frames(_frames_table(size))
+    PATHS.figures.mkdir(parents=True, exist_ok=True)
+    out = PATHS.figures / f"film_stability_{size}.png"
+    fig = plot_film_stability(rows, frames, title=f"films on a flat wall, mu = {MU:g}, box {SIZES[size]['box']:g} h "
+                                                   f"({size})")
+    fig.savefig(out, dpi=130)
+    return out
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("size", choices=sorted(SIZES), help="the grid (smoke, laptop)")
+    p.add_argument("--only", nargs="*", help="run names to run")
+    p.add_argument("--list", action="store_true", help="list the runs, run nothing")
+    p.add_argument("--figures", action="store_true", help="draw the figure from the tables, run nothing")
+    args = p.parse_args(argv)
+    if args.figures:
+        print(figures(args.size))
+        return 0
+    table = ResultsTable(PATHS.results / f"film_stability_{args.size}.csv")
+    grid = points(args.size)
+    if args.list:
+        for q in grid:
+            print(f"{q['name']:<16} s_sf={q['s_sf']:<5g} T={q['thickness']:g} h theta0={q['theta0'] or '-'} "
+                  f"paper={q['paper']}{'  done' if table.done(q['name']) else ''}")
+        print(f"{len(grid)} runs, box {SIZES[args.size]['box']:g} h, {SIZES[args.size]['vars']}")
+        return 0
+    unknown = sorted(set(args.only or ()) - {q["name"] for q in grid})
+    if unknown:
+        raise SystemExit(f"error: no run {', '.join(unknown)} in size {args.size}")
+    for q in grid:
+        if (args.only and q["name"] not in args.only) or table.done(q["name"]):
+            continue
+        row = run_one(args.size, q, table, frames=_frames_table(args.size))
+        print(q["name"], {k: row.get(k) for k in ("status", "verdict", "breakup_after", "covered_min", "covered_last",
+                                                  "n_patches_last", "leak_max", "time_end", "wall_s", "core_s")},
+              flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

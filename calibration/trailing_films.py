@@ -1,0 +1,146 @@
+"""The film the dry sliding drops leave on the wall: how thick, for the prewetted walls of section 5.
+
+    .venv/bin/python calibration/trailing_films.py [--runs DIR] [--size laptop] [--only NAME ...]
+    pfsph campaign run trailing-films [--runs DIR]
+
+The paper takes the initial film of its prewetted walls "by probing the film left behind in the
+simulations with initially dry conditions" (section 5; 0.3-0.5 h, Fig. 13).  This driver measures
+that film on the dumps of the dry sliding campaign (``inputs/sliding_drop.lmp`` run by
+``workflow/``: ``runs/inclined/<size>/sliding/<name>/sliding.dump`` and ``log.lammps``) with
+:class:`pfsph.analysis.film.FilmAnalysis`:
+
+* the **film** is the fluid outside the main drop (the film cut of the sliding analysis: fluid
+  columns lower than ``film_height`` = 0.6 h, two fluid layers, are not drop) within 1.5 h of the
+  wall and not inside it (deeper than 0.2 h below its top layer: leaked);
+* its **thickness** is the mass-equivalent thickness ``N_cell / (n A_cell)`` of each x-y cell
+  (``cell`` = 0.5 h) that holds film (a covered cell): mean, median and largest over the covered cells,
+  in h and in um (:data:`pfsph.units.PAPER_UNITS`, h = 0.357 mm); the **covered fraction** is
+  covered cells / all cells.  Cells of 0.5 h read one full layer of particles (thickness a = 0.294 h)
+  as 0.287 h; larger cells hold the film's edge in cells it covers only in part, and read less
+  (0.227 h at 1 h, 0.16 h at 2 h, for a 3.5 x 8 h patch: ``tests/test_film.py``);
+* the **trail** is the film behind the drop's rear (upstream, -x); the rest lies beside or ahead
+  of the drop (its rim or its spreading foot);
+* the numbers are those of the last frame and, ``*_late``, means over the last quarter of the
+  frames; ``*_start`` is the first dumped frame (the drop at rest before the tilt: the baseline of
+  the method, what the film cut takes from a resting drop's rim);
+* the **sensitivity**: the last frame's mean covered thickness and covered fraction for cells of 0.5,
+  1 and 2 h and film cuts of 0.4, 0.6 and 1.0 h (columns ``mean_thickness_c<cell>_fh<cut>``) and
+  their ranges.
+
+One row per run to ``results/films/trailing_films.csv`` (runs already there are skipped), with the
+dry run's cost (``run_wall_s``, ``run_core_s``, from its ``run.json``) and the analysis's own ``wall_s``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
+from pfsph.errors import UsageError
+from pfsph.units import PAPER_UNITS
+
+ROOT = CampaignPaths.beside(__file__).root
+PATHS = CampaignPaths(root=ROOT, name="films")  # results/films/
+TABLE = PATHS.results / "trailing_films.csv"
+#: the measure: the sliding analysis's film cut and the film analysis's cell (h)
+CELL, FILM_HEIGHT, MAX_HEIGHT, LEAK_DEPTH = 0.5, 0.6, 1.5, 0.2
+#: the sensitivity grid: cell sizes and film cuts (h)
+CELLS, FILM_HEIGHTS = (0.5, 1.0, 2.0), (0.4, 0.6, 1.0)
+LATE = 0.25  # the last quarter of the frames
+UM = PAPER_UNITS.to_si(1.0, "length") * 1e6  # um per h
+
+
+def runs_of(folder: Path) -> list[Path]:
+    """Run folders under ``folder`` holding a ``sliding.dump``."""
+    return sorted(p.parent for p in Path(folder).glob("*/sliding.dump"))
+
+
+def measure(dump: Path, cell: float, film_height: float, frames=None):
+    """FilmAnalysis of ``dump`` over ``frames`` (a list of frame indices; None: all)."""
+    from pfsph.analysis.film import FilmAnalysis
+    from pfsph.dumpio import open_dump
+
+    u = open_dump(dump)
+    run = FilmAnalysis(u, cell=cell, film_height=film_height, max_height=MAX_HEIGHT, leak_depth=LEAK_DEPTH)
+    if frames is None:
+        return run.run()
+    return run.run(frames=frames)
+
+
+def analyze(folder: Path) -> dict:
+    """The row of one dry run: its parameters, the film at the last frame, late and at the start."""
+    meta = json.loads((folder / "run.json").read_text()) if (folder / "run.json").is_file() else {}
+    dump = folder / "sliding.dump"
+    from pfsph.dumpio import open_dump
+
+    n_frames = len(open_dump(dump).trajectory)
+    late = list(range(max(0, int(n_frames * (1 - LATE))), n_frames))
+    with Timer() as t:
+        main = measure(dump, CELL, FILM_HEIGHT).results
+        row = {"name": folder.name, "dump": str(dump), "frames": n_frames,
+               **{k: meta.get(k) for k in ("R", "theta0", "s_sf", "alpha", "mu", "fluid_particles")},
+               "cell": CELL, "film_height": FILM_HEIGHT, "max_height": MAX_HEIGHT, "leak_depth": LEAK_DEPTH}
+        keys = ("film_fraction", "coverage", "mean_thickness", "median_thickness", "max_thickness", "trail_fraction",
+                "trail_mean_thickness", "trail_coverage")
+        for k in keys:
+            row[k] = float(main[k][-1])
+            row[f"{k}_late"] = float(np.nanmean(main[k][late])) if np.isfinite(main[k][late]).any() else float("nan")
+        row["film_fraction_start"] = float(main.film_fraction[0])
+        row["mean_thickness_start"] = float(main.mean_thickness[0])
+        row["n_film"] = int(main.n_film[-1])
+        row["n_leak"] = int(main.n_leak[-1])
+        row["n_leak_max"] = int(main.n_leak.max())
+        for k in ("mean_thickness", "median_thickness", "max_thickness"):
+            row[f"{k}_um"] = row[k] * UM
+        row["mean_thickness_late_um"] = row["mean_thickness_late"] * UM
+        grid_mean, grid_median, grid_ff = [], [], []
+        for c in CELLS:
+            for fh in FILM_HEIGHTS:
+                r = measure(dump, c, fh, frames=[n_frames - 1]).results
+                row[f"mean_thickness_c{c:g}_fh{fh:g}"] = float(r.mean_thickness[0])
+                row[f"coverage_c{c:g}_fh{fh:g}"] = float(r.coverage[0])
+                grid_mean.append(float(r.mean_thickness[0]))
+                grid_median.append(float(r.median_thickness[0]))
+                grid_ff.append(float(r.film_fraction[0]))
+        row.update(mean_thickness_min=min(grid_mean), mean_thickness_max=max(grid_mean),
+                   median_thickness_min=min(grid_median), median_thickness_max=max(grid_median),
+                   film_fraction_min=min(grid_ff), film_fraction_max=max(grid_ff))
+    run_core_s = meta["wall_s"] * meta.get("cores", 1) if meta.get("wall_s") is not None else None
+    row.update(wall_s=t.seconds, cores=cores(), run_wall_s=meta.get("wall_s"), run_core_s=run_core_s,
+               run_steps=meta.get("steps_run"), particles=meta.get("particles"))
+    return row
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--size", default="laptop", help="size of the dry sliding campaign (default laptop)")
+    p.add_argument("--runs", type=Path,
+                   help="folder of the dry sliding runs (default runs/inclined/<size>/sliding/ of the checkout)")
+    p.add_argument("--only", nargs="*", help="run names to measure")
+    args = p.parse_args(argv)
+    folder = args.runs if args.runs is not None else ROOT / "runs" / "inclined" / args.size / "sliding"
+    found = runs_of(folder)
+    if not found:
+        raise UsageError(f"no sliding.dump under {folder}: run the dry sliding campaign first "
+                         "(pfsph campaign inclined), or give --runs")
+    table = ResultsTable(TABLE)
+    for run in found:
+        if (args.only and run.name not in args.only) or table.done(run.name):
+            continue
+        row = analyze(run)
+        row["size"] = args.size
+        table.append(row)
+        print(run.name, {k: round(row[k], 4) if isinstance(row[k], float) else row[k]
+                         for k in ("film_fraction", "coverage", "mean_thickness", "median_thickness",
+                                   "max_thickness", "trail_fraction", "mean_thickness_min", "mean_thickness_max",
+                                   "n_leak")}, flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
