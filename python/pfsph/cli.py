@@ -40,7 +40,7 @@ import sys
 from pathlib import Path
 
 from . import scene
-from .errors import MissingFileError, ParameterError, PfsphError, UsageError
+from .errors import MissingFileError, ParameterError, PfsphError, UsageError, check_positive
 from .params import FLUID_TYPE, NUMBER_DENSITY, WALL_TYPE
 
 EPILOG = f"""Model units: h = m = 1 (kernel support and particle mass); number density {NUMBER_DENSITY:g} per h^3.
@@ -170,8 +170,19 @@ def _refuse(args, dests, reason):
 
 # ----------------------------------------------------------------------------- scenes
 
-WALL_OPTIONS = ("box", "lz", "thickness", "prewet", "film_placement")
-ROUGH_OPTIONS = ("hurst", "rms", "lambda_min", "lambda_max", "wall_seed")
+WALL_OPTIONS = ("box", "lz", "thickness", "prewet", "film_placement", "wall_density", "wall_mass", "wall_refine", "wall_seed")
+ROUGH_OPTIONS = ("hurst", "rms", "lambda_min", "lambda_max", "wall_depth", "full_wall")
+FLAT_OPTIONS = ("wall_placement", "wall_min_distance")
+
+
+def _wall_material(args):
+    """Number density and particle mass of the wall: ``--wall-density``/``--wall-mass``, or ``--wall-refine K``
+    (K times the fluid's number density, mass 1/K: the fluid's mass density on a finer lattice)."""
+    if args.wall_refine is None:
+        return _given(args, density="wall_density", mass="wall_mass")
+    _refuse(args, ("wall_density", "wall_mass"), "not with --wall-refine (it sets both)")
+    k = check_positive("--wall-refine", args.wall_refine)
+    return {"density": k * (NUMBER_DENSITY if args.density is None else args.density), "mass": 1.0 / k}
 
 
 def _wall(args, kind):
@@ -179,15 +190,21 @@ def _wall(args, kind):
     if args.box is None:
         raise UsageError("a wall needs --box LX LY")
     lx, ly = args.box
-    common = _given(args, "thickness", "density", "lz")
+    common = {**_given(args, "thickness", "density", "lz"), **_wall_material(args)}
     if kind == "flat":
         _refuse(args, ROUGH_OPTIONS, "only for a rough wall (--wall rough)")
-        wall = scene.flat_wall(lx, ly, **common)
+        if getattr(args, "wall_placement", None) in (None, "lattice"):
+            _refuse(args, ("wall_seed",), "only for a rough wall or --wall-placement random or amorphous")
+        wall = scene.flat_wall(lx, ly, **common, **_given(args, placement="wall_placement",
+                                                          min_distance="wall_min_distance", seed="wall_seed"))
     else:
+        _refuse(args, FLAT_OPTIONS, "only for a flat wall")
         missing = [f"--{d}" for d in ("hurst", "rms") if getattr(args, d) is None]
         if missing:
             raise UsageError(f"a rough wall needs {' and '.join(missing)}")
-        wall = scene.rough_wall(lx, ly, args.hurst, args.rms, **common,
+        _refuse(args, ("wall_depth",) if args.full_wall else (), "not with --full-wall")
+        depth = {"depth": None} if args.full_wall else _given(args, depth="wall_depth")
+        wall = scene.rough_wall(lx, ly, args.hurst, args.rms, **common, **depth,
                                 **_given(args, "lambda_min", "lambda_max", seed="wall_seed"))
     if args.prewet is None:
         _refuse(args, ("film_placement",), "only with --prewet (it places the film)")
@@ -198,10 +215,11 @@ def _wall(args, kind):
 def _cmd_scene_droplet(args):
     drop = scene.droplet(**_given(args, "radius", "density", "placement", "seed", n_particles="particles"))
     if args.wall == "none":
-        _refuse(args, WALL_OPTIONS + ROUGH_OPTIONS + ("gap",), "only for a drop on a wall (--wall flat or rough)")
+        _refuse(args, WALL_OPTIONS + ROUGH_OPTIONS + FLAT_OPTIONS + ("gap",),
+                "only for a drop on a wall (--wall flat or rough)")
         result = drop
     else:
-        result = scene.place_droplet(_wall(args, args.wall), drop, **_given(args, "gap"))
+        result = scene.place_droplet(_wall(args, args.wall), drop, **_given(args, "gap", "lz"))
     data, meta = result.write(args.out)
     _emit(args, {"data": str(data), "metadata": str(meta), "counts": result.counts(),
                  "radius": drop.metadata["parameters"]["radius"]})
@@ -602,7 +620,8 @@ def _add_wall_options(p, builder, box_required):
     g = p.add_argument_group("wall")
     g.add_argument("--box", type=float, nargs=2, metavar=("LX", "LY"), required=box_required,
                    help="periodic box lengths in x and y, h (the paper: 32 32 or 128 64)")
-    _option(g, "--lz", type=float, feeds=f"scene:{builder}:lz", help="box height, h")
+    _option(g, "--lz", type=float, feeds=f"scene:{builder}:lz",
+            help="box height, h (with a drop: at least h above the drop's top)")
     _option(g, "--thickness", "--wall-thickness", type=float, feeds=f"scene:{builder}:thickness",
             help="wall depth below its surface (its lowest point, if rough), h; at least h")
     _option(g, "--prewet", type=float, metavar="T", feeds="scene:prewet:thickness",
@@ -610,6 +629,24 @@ def _add_wall_options(p, builder, box_required):
     _option(g, "--film-placement", choices=["lattice", "random"], feeds="scene:prewet:placement",
             help="the film's particles, with --prewet: layers on the wall's grid (runnable), or random x, y "
                  "(for synthetic analyses: LAMMPS refuses its density peaks)")
+    _option(g, "--wall-density", type=float, metavar="N", feeds=f"scene:{builder}:density",
+            help="number density of the wall alone, per h^3 (default: --density)")
+    _option(g, "--wall-mass", type=float, metavar="M", feeds=f"scene:{builder}:mass",
+            help="mass of a wall particle (the data file's Masses of type 2)")
+    g.add_argument("--wall-refine", type=float, metavar="K",
+                   help="a wall K times as dense as the fluid with particles of mass 1/K: the fluid's mass "
+                        "density on a finer lattice (instead of --wall-density and --wall-mass)")
+    _option(g, "--wall-seed", type=int, feeds="scene:rough_wall:seed",
+            help="seed of the rough wall's spectral synthesis, or of a random or amorphous flat wall")
+
+
+def _add_flat_options(p):
+    g = p.add_argument_group("flat wall")
+    _option(g, "--wall-placement", choices=["lattice", "random", "amorphous"], feeds="scene:flat_wall:placement",
+            help="columns on a grid; random positions (not relaxed); or random positions relaxed to a nearest "
+                 "distance (--wall-min-distance) under a top layer in the plane of the wall's top")
+    _option(g, "--wall-min-distance", type=float, metavar="D", feeds="scene:flat_wall:min_distance",
+            help="nearest distance of two particles of the amorphous wall, h (default 0.85 particle spacings)")
 
 
 def _add_rough_options(p, required):
@@ -621,7 +658,11 @@ def _add_rough_options(p, required):
             help="short cut-off wavelength, h (default 4 particle spacings, about 1.2 h)")
     _option(g, "--lambda-max", type=float, feeds="scene:rough_wall:lambda_max",
             help="long cut-off wavelength, h (default min(LX, LY))")
-    _option(g, "--wall-seed", type=int, feeds="scene:rough_wall:seed", help="seed of the spectral synthesis")
+    _option(g, "--wall-depth", type=float, metavar="D", feeds="scene:rough_wall:depth",
+            help="keep only the wall within D h of where fluid can be: 1 for a constant-density wall "
+                 "(the calibrated set), 2 for a summed one (the paper's)")
+    g.add_argument("--full-wall", action="store_true", default=None,
+                   help="fill every column down to --thickness below the lowest point (instead of --wall-depth)")
 
 
 def _add_scene_parsers(sub):
@@ -645,6 +686,7 @@ def _add_scene_parsers(sub):
     _option(p, "--gap", type=float, feeds="scene:place_droplet:gap",
             help="height of the drop above its resting position on the wall, h")
     _add_wall_options(p, "flat_wall", box_required=False)
+    _add_flat_options(p)
     _add_rough_options(p, required=False)
     _add_outputs(p)
     p.set_defaults(func=_cmd_scene_droplet)
@@ -658,6 +700,8 @@ def _add_scene_parsers(sub):
         _add_wall_options(p, builder, box_required=True)
         if kind == "rough":
             _add_rough_options(p, required=True)
+        else:
+            _add_flat_options(p)
         _option(p, "--density", type=float, feeds=f"scene:{builder}:density",
                 help="number density of wall and film, per h^3")
         _option(p, "--seed", type=int, feeds="scene:prewet:seed", help="seed of the film positions, with --prewet")

@@ -89,13 +89,26 @@ def prewet(wall, thickness, density=NUMBER_DENSITY, seed=0, placement="lattice")
     -------
     Scene
         The wall plus the film (fluid); ``film`` records it.  The wall's surface,
-        height map and density are kept.
+        height map, density and masses are kept.
+
+    Raises
+    ------
+    ParameterError
+        If ``wall`` has no surface (a bare drop, a fluid box), or the film does not
+        fit between the top of the wall and the top of the box.
     """
     if wall.surface is None:
-        raise ParameterError("prewet needs a scene with a wall surface (flat_wall or rough_wall)")
+        raise ParameterError(f"prewet needs a scene with a wall surface (flat_wall or rough_wall); the "
+                             f"{wall.metadata.get('kind', 'scene')!r} scene has none")
     t = check_positive("film thickness", thickness)
     n = check_positive("density", density)
     lx, ly = wall.lengths[:2]
+    high = _wall_high(wall)
+    if high + t > wall.box[2, 1]:
+        raise ParameterError(
+            f"a film of thickness {t} h on a wall whose top is at {high:.3f} h does not fit below the "
+            f"top of the box (lz = {wall.box[2, 1]:.3f} h)"
+        )
     if placement == "lattice":
         count = int(round(n * t * lx * ly))
         if count < 1:
@@ -151,14 +164,28 @@ def place_droplet(wall, drop, x=None, y=None, gap=0.0, clearance=None, lz=None):
     -------
     Scene
         Wall + drop; film particles closer than ``a/2`` to a drop particle are removed.
-        The wall's surface, height map, density and film are kept; ``metadata``
+        The wall's surface, height map, density, film and wall mass are kept, the
+        fluid mass is the drop's; ``metadata``
         records the wall, the drop and the placement.  Inclination is set in the
         deck through gravity (:func:`gravity_vector`).
+
+    Raises
+    ------
+    ParameterError
+        If ``wall`` has no surface, the drop comes within h of its periodic image
+        (its width plus h exceeds the box), a given ``lz`` leaves less than h above
+        the drop, ``gap`` is negative, or the drop's fluid mass differs from the film's.
     """
     if wall.surface is None:
-        raise ParameterError("place_droplet needs a scene with a wall surface")
+        raise ParameterError(f"place_droplet needs a scene with a wall surface; the "
+                             f"{wall.metadata.get('kind', 'scene')!r} scene has none")
     if drop.n_fluid == 0:
         raise EmptyClusterError("the drop holds no fluid particles")
+    masses = dict(wall.masses)
+    masses[FLUID] = float(drop.masses.get(FLUID, 1.0))
+    if wall.n_fluid and float(wall.masses.get(FLUID, 1.0)) != masses[FLUID]:
+        raise ParameterError(f"the drop's fluid mass {masses[FLUID]:g} differs from the film's "
+                             f"{float(wall.masses.get(FLUID, 1.0)):g}: one atom type has one mass")
     gap = float(gap)
     if gap < 0:
         raise ParameterError(f"gap must be >= 0, got {gap}")
@@ -169,9 +196,10 @@ def place_droplet(wall, drop, x=None, y=None, gap=0.0, clearance=None, lz=None):
     cy = wall.box[1, 0] + ly / 2 if y is None else float(y)
     dpos = drop.positions - drop.positions.mean(axis=0)
     extent = np.ptp(dpos[:, :2], axis=0)
-    if extent[0] >= lx or extent[1] >= ly:
+    if extent[0] + H > lx or extent[1] + H > ly:
         raise ParameterError(
-            f"the drop ({extent[0]:.2f} x {extent[1]:.2f} h) does not fit the box ({lx:.2f} x {ly:.2f} h)"
+            f"the drop ({extent[0]:.2f} x {extent[1]:.2f} h) does not fit the periodic box "
+            f"({lx:.2f} x {ly:.2f} h): it must stay one kernel support h = {H:g} from its periodic image"
         )
     xs = dpos[:, 0] + cx
     ys = dpos[:, 1] + cy
@@ -195,7 +223,8 @@ def place_droplet(wall, drop, x=None, y=None, gap=0.0, clearance=None, lz=None):
     box = wall.box.copy()
     box[2, 1] = max(box[2, 1], top_needed) if lz is None else float(lz)
     if box[2, 1] < top_needed:
-        raise ParameterError(f"lz = {lz} h is too low for the drop (needs {top_needed:.2f} h)")
+        raise ParameterError(f"lz = {lz} h is too low for the drop: its top is at {placed[:, 2].max():.2f} h, "
+                             f"so the box needs lz >= {top_needed:.2f} h")
     meta = dict(wall.metadata)
     meta["kind"] = f"droplet-on-{wall.metadata.get('kind', 'wall')}"
     meta["wall"] = wall.record()
@@ -204,8 +233,17 @@ def place_droplet(wall, drop, x=None, y=None, gap=0.0, clearance=None, lz=None):
                          "lowest_drop_z": float(placed[:, 2].min())}
     return Scene(np.vstack([positions, placed]),
                  np.concatenate([types, np.full(len(placed), FLUID)]),
-                 box, dict(wall.masses), meta, wall.surface,
+                 box, masses, meta, wall.surface,
                  height_map=wall.height_map, density=wall.density, film=wall.film)
+
+
+def _wall_high(wall):
+    """The highest point of a wall scene's top, h: ``metadata["wall_top"]``, else its highest wall particle."""
+    high = wall.metadata.get("wall_top")
+    if high is None:
+        walls = wall.positions[wall.types != FLUID, 2]
+        high = walls.max() if len(walls) else wall.box[2, 0]
+    return float(high)
 
 
 def gravity_vector(g, alpha_deg):
