@@ -25,6 +25,12 @@ results: results/inclined        # CSV tables and figures: committed
 throughput:
   fluid: 164000.0                # fluid particle-steps per second per core
   wall: 10000000.0               # wall particle-steps per second per core (a bound)
+  # A summed wall (the paper's set, eq. 16) counts its wall-wall pairs.  Measured (2026-12-15, the shared
+  # machine at load ~7): 1000 steps of R = 2 h on a 16 x 12 h wall (11,070 wall particles; inputs/sliding_drop.lmp
+  # -var eq 1000, the other stages 1 step, -var params inputs/params_calibrated.lmp or params_paper.lmp) took
+  # 21.2 s with the constant wall, 43.2 s with the summed one; 22.0 s for 11.07 M wall particle-steps is 503 k/s,
+  # times the fluid's slowdown on that machine (60.8 k against 164 k) 1.36 M/s.
+  wall_summed: 1360000.0         # summed-wall particle-steps per second per core
   source: "measured with inputs/sliding_drop.lmp, 1 rank, 2026-12-15 (config/config.yaml comments)"
 
 # What does not change with the size: the deck, which -var are stage lengths (their sum is the
@@ -136,3 +142,215 @@ sizes:
       runtime: 240
       vars: {s_sf: "{s_sf}", alpha: "{alpha}", mu: "{mu}", eq: 500, land: 1500, settle: 1000, hold: 1000,
              tilt: 1000, steps: 20000, restart_every: 2000, every: 200}
+
+# =====================================================================================================
+# Sections 5 and 6 and Fig. 16: sliding drops on prewetted walls (section 5, Figs. 13-15) and on rough
+# walls (section 6, Figs. 17-18), and the regime map (Fig. 16) drawn from the tables of the campaigns.
+#
+#   pfsph campaign prewetted|rough|regime SIZE      # the Snakemake targets prewetted, rough, regime
+#
+# Rules: workflow/rules/walls.smk (scene, run, analyze: both campaigns), prewetted.smk, rough.smk,
+# regime.smk.  Runs in runs/<campaign>/<size>/<entry>/T<T>_R<R>_ssf<s_sf>_a<alpha>_mu<mu>/ (T: the
+# film thickness, 0 on a dry wall), tables and figures in results/<campaign>/.  The deck is the
+# sliding deck of section 4.2; the cost model is `throughput` above (a summed wall: `wall_summed`).
+#
+# `walls`: what a grid entry names.  A wall gives
+#   params   the model set, inputs/params_<params>.lmp: calibrated (s_ff = 0.078, sigma = 0.25, constant
+#            wall 39.2, which keeps the fluid out) or paper (s_ff = 0.05, sigma = 0.131, summed wall);
+#   scene    options of `pfsph scene droplet` that build the wall (wall: rough, hurst: 0.5, rms: ...;
+#            a true value is a flag), on top of the size's box, lz, wall_thickness, gap and prewet;
+#   vars     extra -var of inputs/sliding_drop.lmp (e.g. a fluid-wall repulsion rep: 0.5, rrep: 0.25);
+#   theta0   the static angle each s_sf stands for, where it was measured (labels; the calibrated set's
+#            come from pfsph.params.S_SF_FOR_PAPER_THETA).
+# A grid entry: {wall: NAME or [NAMES], s_sf: [...]} (or theta0: [...], the calibrated set only) and,
+# optionally, name (its runs' folder; default the wall's name: letters, digits, dots, dashes), scene
+# and vars (added to the wall's), prewet, radius, alpha, mu (instead of the size's).  The size's
+# `vars` are templates: {R} {s_sf} {alpha} {mu} {theta0} {T} (film) {ssf0} (s_sf on a prewetted
+# wall, 0 on a dry one: the deck's s_sf of its first stage).
+# `analysis.film_height`: fluid columns lower than this are film, not drop (pfsph analyze sliding);
+# a film thickness T must stay below it.
+
+prewetted:                       # section 5: the drop slides over a film of thickness T
+  deck: sliding_drop.lmp
+  stages: [eq, land, settle, hold, tilt, steps]
+  restart_glob: "sliding.*.restart"
+  walls:
+    calibrated:                  # the lowest calibrated angle: 60 deg at s_sf = 0.06 (docs/calibration.md 4.5);
+      params: calibrated         # 40 and 25 deg, the paper's section-5 angles, are not reached by a tight wall
+    paper:                       # the paper's literal set: 30 deg at s_sf = 0.05, but its under-dense face draws
+      params: paper              # fluid into its top layer and pins the drop (docs/calibration.md 4.4)
+      theta0: {0.05: 30}         # measured (cap, R = 2 h); s_sf = 0.04 was not measured on its own
+  sizes:
+    smoke:                       # CI: every stage in seconds; not physics
+      grid:
+        - {wall: calibrated, s_sf: [0.06]}
+        - {wall: paper, s_sf: [0.05]}
+        - {wall: paper, name: paper-dry, s_sf: [0.05], prewet: 0}     # the dry reference
+      prewet: 0.4                # film thickness T, h (the paper: 0.3-0.5 h)
+      radius: [1.5]
+      alpha: [90]
+      mu: [0.1]
+      box: [8, 8]
+      lz: 8
+      wall_thickness: 1
+      gap: 0.0
+      analysis: {film_height: 0.6}
+      ranks: 1
+      mem_mb: 1000
+      runtime: 10
+      vars: {s_sf: "{s_sf}", ssf0: "{ssf0}", alpha: "{alpha}", mu: "{mu}", eq: 100, land: 200, settle: 100,
+             hold: 100, tilt: 100, steps: 500, restart_every: 200, every: 20}
+
+    laptop:                      # <= 45 min on 2 cores (pfsph campaign estimate --size laptop)
+      # Why this grid: a film costs n T particles per h^2 of wall (0.4 h on 12 x 10 h: 1882, 1.5 drops of
+      # R = 2 h), and the paper's summed wall counts its wall-wall pairs (wall_summed), so the box is the
+      # smallest that holds a R = 2 h drop at 30 deg (footprint 8.5 h) and the drops are the inclined
+      # laptop campaign's (R = 2 h, mu = 0.1, g = 3 x the paper's: results/inclined/sliding_laptop.csv is
+      # the calibrated set's dry line).  Three inclinations give gamma (eq. 31) on the paper's wall,
+      # prewetted and dry, at mu = 0.1, where the paper finds the velocities nearly tripled; the
+      # calibrated set's 60 deg drop, pinned on the dry wall at every alpha (inclined laptop), is run
+      # prewetted at 90 deg.  The other viscosities and the radii (the paper fits R > 4.31 h) are the
+      # paper size's.
+      grid:
+        - {wall: paper, s_sf: [0.05]}
+        - {wall: paper, name: paper-dry, s_sf: [0.05], prewet: 0}
+        - {wall: calibrated, s_sf: [0.06], alpha: [90]}
+      prewet: 0.4                # set from the dry runs' trailing films (docs/films_roughness.md, "Films")
+      radius: [2]
+      alpha: [40, 65, 90]
+      mu: [0.1]
+      box: [12, 10]
+      lz: 10
+      wall_thickness: 1
+      gap: 0.5
+      analysis: {film_height: 0.6}
+      ranks: 1
+      mem_mb: 2000
+      runtime: 120
+      vars: {s_sf: "{s_sf}", ssf0: "{ssf0}", alpha: "{alpha}", mu: "{mu}", g: 0.0003417, eq: 300, land: 1000,
+             settle: 700, hold: 700, tilt: 700, steps: 14000, restart_every: 4000, every: 200}
+
+    paper:                       # the paper's section 5: s_sf = 0.04, 0.05 prewetted (and dry), 9 R x 9 alpha x 3 mu
+      grid:
+        - {wall: paper, s_sf: [0.04, 0.05]}
+        - {wall: paper, name: paper-dry, s_sf: [0.04, 0.05], prewet: 0}
+        - {wall: calibrated, s_sf: [0.06]}     # its dry line: the inclined paper campaign (same numerics)
+      prewet: 0.4
+      radius: [1.77, 2.28, 2.79, 3.3, 3.81, 4.32, 4.83, 5.34, 5.85]
+      alpha: [10, 20, 30, 40, 50, 60, 70, 80, 90]
+      mu: [0.01, 0.03, 0.1]
+      box: [128, 64]
+      lz: 16
+      wall_thickness: 1
+      gap: 0.5
+      analysis: {film_height: 0.6}
+      ranks: 1
+      mem_mb: 4000
+      runtime: 720
+      vars: {s_sf: "{s_sf}", ssf0: "{ssf0}", alpha: "{alpha}", mu: "{mu}", eq: 500, land: 1500, settle: 1000,
+             hold: 1000, tilt: 1000, steps: 20000, restart_every: 2000, every: 200}
+
+rough:                           # section 6: self-affine rough walls of Hurst exponent zeta, and the smooth wall
+  deck: sliding_drop.lmp
+  stages: [eq, land, settle, hold, tilt, steps]
+  restart_glob: "sliding.*.restart"
+  # The paper gives no roughness amplitude.  Chosen: rms 0.5 h (1.7 particle spacings: the paper's
+  # "macroscale" roughness, d_r/d_p >= 1, and small against the capillary length, 56 h), between the
+  # shortest wavelength 4 a = 1.2 h and lambda_max = 12 h (the laptop box's width: the same wall
+  # statistics at every size); one seed per zeta, the same phases, so the walls differ by zeta only.
+  # The leak check measures depth below the local wall top (fix pfsph/check zwall local 0.3).
+  walls:
+    smooth:   {params: calibrated}
+    zeta0.25: {params: calibrated, scene: {wall: rough, hurst: 0.25, rms: 0.5, lambda_max: 12, wall_seed: 6},
+               vars: {leakzwall: "local 0.3"}}
+    zeta0.5:  {params: calibrated, scene: {wall: rough, hurst: 0.5, rms: 0.5, lambda_max: 12, wall_seed: 6},
+               vars: {leakzwall: "local 0.3"}}
+    zeta0.75: {params: calibrated, scene: {wall: rough, hurst: 0.75, rms: 0.5, lambda_max: 12, wall_seed: 6},
+               vars: {leakzwall: "local 0.3"}}
+    # half the amplitude, about one particle spacing: on the laptop's R = 2 h drops rms 0.5 h pins almost
+    # every drop (docs/films_roughness_campaigns.md), which the paper sees only at 60 deg
+    zeta0.25-rms0.25: {params: calibrated, scene: {wall: rough, hurst: 0.25, rms: 0.25, lambda_max: 12, wall_seed: 6},
+                       vars: {leakzwall: "local 0.3"}}
+    zeta0.5-rms0.25:  {params: calibrated, scene: {wall: rough, hurst: 0.5, rms: 0.25, lambda_max: 12, wall_seed: 6},
+                       vars: {leakzwall: "local 0.3"}}
+    zeta0.75-rms0.25: {params: calibrated, scene: {wall: rough, hurst: 0.75, rms: 0.25, lambda_max: 12, wall_seed: 6},
+                       vars: {leakzwall: "local 0.3"}}
+  sizes:
+    smoke:                       # CI: every stage in seconds; not physics
+      grid:
+        - {wall: smooth, theta0: [80]}
+        - {wall: zeta0.5, theta0: [80], scene: {lambda_max: 8}}       # the 8 h box holds no 12 h wave
+      radius: [1.5]
+      alpha: [90]
+      mu: [0.1]
+      box: [8, 8]
+      lz: 8
+      wall_thickness: 1
+      gap: 0.0
+      analysis: {film_height: 0.6}
+      ranks: 1
+      mem_mb: 1000
+      runtime: 10
+      vars: {s_sf: "{s_sf}", ssf0: "{ssf0}", alpha: "{alpha}", mu: "{mu}", eq: 100, land: 200, settle: 100,
+             hold: 100, tilt: 100, steps: 500, restart_every: 200, every: 20}
+
+    laptop:                      # <= 45 min on 2 cores (pfsph campaign estimate --size laptop)
+      # Why this grid: the drops of the inclined laptop campaign (R = 2 h, mu = 0.1, g = 3 x the paper's,
+      # the same stages), which at 80 deg reach a plateau on the smooth wall and at 110 deg still
+      # accelerate after 24,000 steps (their largest velocity is compared then); at 60 deg they are
+      # pinned already on the smooth wall (results/inclined/sliding_laptop.csv), so 60 deg is left to
+      # the paper size.  Both inclinations of the paper (90, 45 deg), the three zeta and the smooth
+      # reference on the same box: 4 walls x 2 theta0 x 2 alpha; and the three zeta at half the amplitude,
+      # rms 0.25 h, at 80 deg and 90 deg (rms 0.5 h pins these small drops).  A 24 x 12 h box holds the
+      # R = 2 h drop (footprint 5.5 h at 80 deg) and two lambda_max.  mu = 0.1 (the paper: 0.03): the
+      # shortest viscous time.
+      grid:
+        - {wall: [smooth, zeta0.25, zeta0.5, zeta0.75], theta0: [110, 80]}
+        - {wall: [zeta0.25-rms0.25, zeta0.5-rms0.25, zeta0.75-rms0.25], theta0: [80], alpha: [90]}
+      radius: [2]
+      alpha: [90, 45]
+      mu: [0.1]
+      box: [24, 12]
+      lz: 12
+      wall_thickness: 1
+      gap: 0.5
+      analysis: {film_height: 0.6}
+      ranks: 1
+      mem_mb: 2000
+      runtime: 120
+      vars: {s_sf: "{s_sf}", ssf0: "{ssf0}", alpha: "{alpha}", mu: "{mu}", g: 0.0003417, eq: 500, land: 1500,
+             settle: 1000, hold: 1000, tilt: 1000, steps: 20000, restart_every: 4000, every: 200}
+
+    paper:                       # the paper's section 6: R = 5.85 h, mu = 0.03, alpha 90 and 45, theta0 110, 80, 60
+      grid:
+        - {wall: [smooth, zeta0.25, zeta0.5, zeta0.75], theta0: [110, 80, 60]}
+      radius: [5.85]
+      alpha: [90, 45]
+      mu: [0.03]
+      box: [128, 64]
+      lz: 20
+      wall_thickness: 1
+      gap: 0.5
+      analysis: {film_height: 0.6}
+      ranks: 1
+      mem_mb: 4000
+      runtime: 480
+      vars: {s_sf: "{s_sf}", ssf0: "{ssf0}", alpha: "{alpha}", mu: "{mu}", eq: 500, land: 1500, settle: 1000,
+             hold: 1000, tilt: 1000, steps: 20000, restart_every: 2000, every: 200}
+
+regime:                          # Fig. 16: Re_max against s_sf, dry and prewetted, classified by the trailing film
+  # A run leaves a trailing film when it lost more than `film_threshold` of its mass to the wall between
+  # its first frames (at rest) and its last ones (deposit_fraction of pfsph analyze sliding: on a
+  # prewetted wall net of the film it took up).  0.02: the drops that leave no trail scatter by
+  # +-0.012 (the rim that the film cut takes from the drop changes with its shape; the inclined laptop
+  # 80 deg drops).  Re_max: Re at the velocity plateau, else from the largest velocity reached (a lower
+  # bound: still accelerating), and no Re for a drop that never moves.
+  sizes:
+    smoke: &regime_sources
+      film_threshold: 0.02
+      sources:                   # the tables the map is drawn from ({size}: this size); surface: dry or
+        - {table: "results/inclined/sliding_{size}.csv", surface: dry}                  # the prewet column
+        - {table: "results/prewetted/sliding_prewetted_{size}.csv"}
+        - {table: "results/rough/sliding_rough_{size}.csv", walls: [smooth], optional: true}
+    laptop: *regime_sources
+    paper: *regime_sources

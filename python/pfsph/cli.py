@@ -335,9 +335,14 @@ def _cmd_sliding(args):
     if not args.log:
         print("warning: no --log: frame times are the dump's step numbers, so v, Ca and Re are per step "
               "(fix pfsph/dt varies dt; give the run's log)", file=sys.stderr)
+    surface = {}
+    if args.surface is not None:  # a wall that is not flat: heights above the wall under each particle
+        from .analysis.drop import SurfaceMap
+
+        surface["surface"] = SurfaceMap.from_data(args.surface)
     run = analyze_run(args.dumps, args.log, alpha=args.alpha, mu=args.mu, verbose=not args.quiet, **_frames(args),
                       **_given(args, "g", "sigma", "window", "fraction", "min_travel", "detect", "contact_height",
-                               "film_height"))
+                               "film_height", "film_particles"), **surface)
     _emit(args, {"dumps": args.dumps, "logs": args.log, **run.results.summary}, run.table())
 
 
@@ -543,10 +548,16 @@ def _cmd_campaign_estimate(args):
     config = workflow.load_config(Path(args.config) if args.config else root / "config" / "config.yaml")
     sizes = list(config["sizes"]) if args.size == "all" else [args.size]
     estimates = [workflow.estimate(config, size) for size in sizes]  # an unknown size stops here
+    for est in estimates:  # sections 5-6 (prewetted and rough walls), where the config has their grids
+        for name in workflow.WALL_CAMPAIGNS:
+            if est["size"] in (config.get(name) or {}).get("sizes", {}):
+                est["campaigns"][name] = workflow.wall_estimate(config, name, est["size"])
+                est["core_hours"] += est["campaigns"][name]["core_hours"]
     measured = workflow.measured_throughput(sorted((root / config["results"]).glob("*.csv")))
     tp = config["throughput"]
     print(f"cost model: a step costs N_fluid / {float(tp['fluid']):.3g} + N_wall / {float(tp['wall']):.3g} "
-          f"core-seconds ({tp.get('source', 'config/config.yaml')})")
+          f"core-seconds ({tp.get('source', 'config/config.yaml')})"
+          + (f"; a summed wall N_wall / {float(tp['wall_summed']):.3g}" if "wall_summed" in tp else ""))
     if measured:
         print(f"finished runs: {measured['median'] / 1e3:.0f} k fluid particle-steps/s per core, median of "
               f"{measured['runs']} runs in {config['results']}/*.csv (range {measured['min'] / 1e3:.0f}-"
@@ -576,9 +587,12 @@ def _add_inclined_options(p):
 
 
 def _cmd_campaign_inclined(args):
+    """``pfsph campaign inclined|prewetted|rough|regime SIZE``: Snakemake on the campaign's target."""
     import importlib.util
 
     from . import workflow
+
+    name = getattr(args, "workflow_campaign", "inclined")
 
     # the options may also come after SIZE, among the snakemake arguments
     own = argparse.ArgumentParser(add_help=False)
@@ -589,7 +603,13 @@ def _cmd_campaign_inclined(args):
             setattr(args, key, value)
     root = _workflow_root()
     config = workflow.load_config(root / "config" / "config.yaml")
-    workflow.grid(config, args.size)  # an unknown size or a bad grid stops here, before Snakemake starts
+    # an unknown size or a bad grid stops here, before Snakemake starts
+    if name == "inclined":
+        workflow.grid(config, args.size)
+    elif name == "regime":
+        workflow.regime_sources(config, args.size)
+    else:
+        workflow.wall_grid(config, name, args.size)
     if importlib.util.find_spec("snakemake") is None:
         raise MissingFileError("snakemake is not installed: pip install '.[campaign]' (or make install)")
     profile = Path(args.profile)
@@ -605,7 +625,9 @@ def _cmd_campaign_inclined(args):
     if args.cores:
         cmd += ["--cores", str(args.cores)]
     cmd += args.snakemake_args
-    print("pfsph campaign inclined: " + " ".join(cmd), flush=True)
+    if name != "inclined":  # the target first: snakemake's --config and --quiet take every word after them
+        cmd.insert(3, workflow.TARGETS[name])
+    print(f"pfsph campaign {name}: " + " ".join(cmd), flush=True)
     return subprocess.run(cmd, check=False).returncode
 
 
@@ -807,6 +829,12 @@ def _add_analysis_parsers(sub):
         _option(p, flag, type=float, feeds=f"analysis.sliding:SlidingDrop:{param}", help=text)
     _option(p, "--detect", choices=["com", "front"], feeds="analysis.sliding:SlidingDrop:detect",
             help="find the plateau on the centre of mass or the front (v is the front's)")
+    _option(p, "--film-particles", type=int, metavar="N", feeds="analysis.sliding:SlidingDrop:film_particles",
+            help="a prewetted wall's film particles at the start (the scene's fluid less its drop): left out of "
+                 "the drop volume of Bo and Re")
+    p.add_argument("--surface", metavar="DATA",
+                   help="the run's scene data file: heights are measured above the wall under each particle "
+                        "(a rough wall), not above its highest particle")
     for flag, text in (("--start", "first frame"), ("--stop", "stop before this frame"), ("--step", "frame stride")):
         p.add_argument(flag, type=int, help=text)
     p.add_argument("--json", help="write the summary JSON here instead of printing it")
@@ -937,7 +965,8 @@ def build_parser():
                         "always do)")
     q.add_argument("--json", help="write the verdict here instead of printing it")
     q.set_defaults(func=_cmd_campaign_classify)
-    q = cs.add_parser("estimate", help="core-hours of the section-4 campaigns (workflow/) of a size, before running them",
+    q = cs.add_parser("estimate", help="core-hours of the campaigns (workflow/: sections 4-6) of a size, before "
+                                       "running them",
                       epilog="Example: pfsph campaign estimate --size paper. The grids are config/config.yaml's.")
     q.add_argument("--size", default="all", help="smoke, laptop, paper or all (default all)")
     q.add_argument("--cores", type=int, default=2, help="cores to convert core-hours to hours (default 2)")
@@ -952,6 +981,18 @@ def build_parser():
     _add_inclined_options(q)
     q.add_argument("snakemake_args", nargs=argparse.REMAINDER, metavar="...", help="snakemake arguments")
     q.set_defaults(func=_cmd_campaign_inclined)
+    for name, what in (("prewetted", "sliding drops on prewetted walls (section 5, Figs. 13-15)"),
+                       ("rough", "sliding drops on rough walls and the smooth wall (section 6, Figs. 17-18)"),
+                       ("regime", "the regime map of Fig. 16 from the tables of the inclined and prewetted "
+                                  "campaigns (running those it needs)")):
+        q = cs.add_parser(name, help=f"run the campaign of {what} with Snakemake",
+                          epilog=f"Examples: pfsph campaign {name} smoke; pfsph campaign {name} laptop -n (dry run); "
+                                 f"pfsph campaign {name} paper --profile slurm. Every other argument goes to "
+                                 "snakemake. The grids: config/config.yaml; workflow/README.md.")
+        q.add_argument("size", metavar="SIZE", help="the grid of config/config.yaml: smoke, laptop or paper")
+        _add_inclined_options(q)
+        q.add_argument("snakemake_args", nargs=argparse.REMAINDER, metavar="...", help="snakemake arguments")
+        q.set_defaults(func=_cmd_campaign_inclined, workflow_campaign=name)
     return parser
 
 

@@ -17,6 +17,10 @@ Cost model: one step of a run of N_f fluid and N_w wall particles costs
 comments there); with a constant-density wall its wall-wall pairs are excluded, so a wall particle
 costs almost nothing and the fluid sets the cost.  :func:`measured_throughput` reads the fluid
 throughput of the finished runs from their results tables.
+
+Sections 5 and 6 and Fig. 16 (prewetted walls, rough walls, the regime map) have sections of their own in
+the configuration; :func:`wall_grid` expands them into :class:`WallRun` keyed by wall and parameters,
+:func:`wall_estimate` prices them, :func:`regime_sources` lists the tables of the map.
 """
 
 from __future__ import annotations
@@ -238,3 +242,327 @@ def measured_throughput(tables) -> dict | None:
         return None
     rates.sort()
     return {"runs": len(rates), "median": rates[len(rates) // 2], "min": rates[0], "max": rates[-1]}
+
+
+# ----------------------------------------------------------------------------- sections 5, 6 and Fig. 16
+#
+# Sliding drops on prewetted walls (section 5, Figs. 13-15) and on rough walls (section 6, Figs. 17-18),
+# and the regime map of Fig. 16 drawn from the tables.  Their configuration is a section of its own per
+# campaign (``config["prewetted"]``, ``config["rough"]``, ``config["regime"]``), so that walls, parameter
+# sets and s_sf can be added without code: a grid entry names a wall of the section's ``walls``, which
+# gives its model set, the ``pfsph scene droplet`` options that build it and extra deck ``-var``.
+
+#: the campaigns of sliding drops on walls other than the dry flat one, each a section of the config
+WALL_CAMPAIGNS = ("prewetted", "rough")
+#: the Snakemake target of each ``pfsph campaign`` that runs Snakemake
+TARGETS = {"inclined": "all", "prewetted": "prewetted", "rough": "rough", "regime": "regime"}
+#: ``pfsph scene droplet`` options the rules set themselves: a wall's ``scene`` must not
+RULE_SCENE_OPTIONS = ("radius", "particles", "box", "lz", "thickness", "gap", "prewet", "out", "json")
+#: deck -var the rules set themselves: a wall's ``vars`` must not
+RULE_VARS = ("data", "params", "prefix", "restart")
+#: an entry name: a folder name without underscores (they separate a scene's key from its radius)
+ENTRY_NAME = r"[A-Za-z0-9][A-Za-z0-9.-]*"
+#: the lowest static angle this model reaches (docs/calibration.md section 4.4): a drop of unknown
+#: angle must fit the box as a cap of this angle
+LOWEST_THETA = 30.0
+
+
+def campaign_section(config: dict, campaign: str) -> dict:
+    """The configuration section of a campaign of sections 5-6 or of the regime map."""
+    if campaign not in WALL_CAMPAIGNS + ("regime",):
+        raise ParameterError(f"unknown campaign {campaign!r}: choose one of {', '.join(WALL_CAMPAIGNS + ('regime',))}")
+    section = config.get(campaign)
+    if not isinstance(section, dict):
+        raise ParameterError(f"config/config.yaml has no {campaign!r} section (the {campaign} campaign's grids)")
+    return section
+
+
+def wall_size_config(config: dict, campaign: str, size: str) -> dict:
+    """The settings of one size of a campaign of sections 5-6 (or of the regime map): its section's
+    deck, stages and restart files under the size's grid, box, vars and resources."""
+    section = campaign_section(config, campaign)
+    sizes = section.get("sizes", {})
+    if size not in sizes:
+        raise ParameterError(f"unknown campaign size {size!r} for {campaign}: choose one of {', '.join(sizes)} "
+                             "(config/config.yaml)")
+    common = {k: v for k, v in section.items() if k not in ("sizes", "walls")}
+    return {**common, **(sizes[size] or {})}
+
+
+def cap_base_radius(radius: float, theta_deg: float) -> float:
+    """Contact radius of a spherical cap of the volume of a sphere of ``radius`` (h) at contact angle
+    ``theta_deg``: the footprint of a drop at rest."""
+    t = math.radians(float(theta_deg))
+    return float(radius) * math.sin(t) * (4.0 / (2.0 - 3.0 * math.cos(t) + math.cos(t) ** 3)) ** (1.0 / 3.0)
+
+
+@dataclass(frozen=True)
+class WallRun:
+    """One sliding drop of the prewetted or rough campaign: its wall and physical parameters (the key).
+
+    ``entry`` names the grid entry (by default its wall), ``params`` the model set
+    (``inputs/params_<params>.lmp``), ``prewet`` the film thickness T (h, 0 for a dry wall);
+    ``scene`` and ``vars`` are the entry's ``pfsph scene droplet`` options and extra deck -var, as
+    ``(name, value)`` pairs.
+    """
+
+    campaign: str
+    size: str
+    entry: str
+    wall: str
+    params: str
+    R: float
+    s_sf: float
+    theta0: float | None
+    alpha: float
+    mu: float
+    prewet: float = 0.0
+    scene: tuple = ()
+    vars: tuple = ()
+
+    @property
+    def scene_key(self) -> str:
+        """The scene's file name below ``scenes/``: entry, film and radius."""
+        return f"{self.entry}_T{fmt(self.prewet)}_R{fmt(self.R)}"
+
+    @property
+    def key(self) -> str:
+        """The run's folder below ``<campaign>/<size>/``: entry, then film, R, s_sf, alpha, mu."""
+        return f"{self.entry}/T{fmt(self.prewet)}_R{fmt(self.R)}_ssf{fmt(self.s_sf)}_a{fmt(self.alpha)}_mu{fmt(self.mu)}"
+
+    @property
+    def name(self) -> str:
+        """``<campaign>/<key>``: the ``name`` column of the results table."""
+        return f"{self.campaign}/{self.key}"
+
+    @property
+    def hurst(self) -> float | None:
+        """The Hurst exponent of a rough wall (None for a flat one)."""
+        value = dict(self.scene).get("hurst")
+        return None if value is None else float(value)
+
+    @property
+    def model(self):
+        """The model set (:class:`pfsph.params.ModelSet`)."""
+        from .params import model_set
+
+        return model_set(self.params)
+
+
+def scene_droplet_options() -> set:
+    """The option names (``dest``) of ``pfsph scene droplet``, from the command's own parser."""
+    import argparse
+
+    from .cli import build_parser
+
+    def sub(parser, name):
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction) and name in action.choices:
+                return action.choices[name]
+        raise ParameterError(f"pfsph has no {name!r} command")
+
+    droplet = sub(sub(build_parser(), "scene"), "droplet")
+    return {a.dest for a in droplet._actions if a.option_strings and a.dest != "help"}
+
+
+def scene_arguments(options) -> list:
+    """``pfsph scene droplet`` arguments of ``(name, value)`` pairs: ``--name value``; a true flag alone."""
+    args = []
+    for name, value in options:
+        flag = "--" + str(name).replace("_", "-")
+        if value is True:
+            args.append(flag)
+        elif value is False or value is None:
+            continue
+        elif isinstance(value, (list, tuple)):
+            args += [flag, *(str(v) for v in value)]
+        else:
+            args += [flag, str(value)]
+    return args
+
+
+def _number_list(where, name, values, positive=True):
+    values = values if isinstance(values, (list, tuple)) else [values]
+    out = []
+    for v in values:
+        try:
+            x = float(v)
+        except (TypeError, ValueError):
+            raise ParameterError(f"{where}: {name} must be numbers, got {v!r}") from None
+        if not math.isfinite(x) or (positive and not x > 0):
+            raise ParameterError(f"{where}: {name} must be > 0, got {v!r}")
+        out.append(x)
+    if not out:
+        raise ParameterError(f"{where}: {name} lists no value")
+    return out
+
+
+def _theta_of(wall: dict, params: str, s_sf: float):
+    """The static angle that ``s_sf`` stands for on a wall: the calibrated set's mapping, else the wall's
+    ``theta0`` table (its measured angles), else None."""
+    from .params import theta_for_s_sf
+
+    table = {float(k): v for k, v in (wall.get("theta0") or {}).items()}
+    for k, v in table.items():
+        if math.isclose(k, s_sf, abs_tol=1e-9):
+            return None if v is None else float(v)
+    return theta_for_s_sf(s_sf) if params == "calibrated" else None
+
+
+def wall_grid(config: dict, campaign: str, size: str) -> list:
+    """The runs of one size of the prewetted or rough campaign (:class:`WallRun`), in config order.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown size, an entry naming an unknown wall or parameter set, a bad entry name, an
+        option the rules set themselves, an unknown ``pfsph scene droplet`` option, theta0 without a
+        calibrated s_sf, a radius, s_sf or viscosity <= 0, an inclination outside (0, 90] deg, a film
+        thickness < 0 or above the film cut, a drop whose footprint does not fit the box, or two
+        entries with the same runs.
+    """
+    import re
+
+    from .params import model_set, s_sf_for_theta
+
+    if campaign not in WALL_CAMPAIGNS:
+        raise ParameterError(f"unknown campaign {campaign!r}: choose one of {', '.join(WALL_CAMPAIGNS)}")
+    section = campaign_section(config, campaign)
+    sc = wall_size_config(config, campaign, size)
+    walls = section.get("walls") or {}
+    where = f"{campaign}/{size}"
+    box = _number_list(where, "box", sc.get("box", []))
+    if len(box) != 2:
+        raise ParameterError(f"{where}: box must be [LX, LY] in h, got {sc.get('box')!r}")
+    film_cut = float((sc.get("analysis") or {}).get("film_height", 0.6))
+    known_options = None
+    runs, seen = [], {}
+    entries = sc.get("grid")
+    if not isinstance(entries, list) or not entries:
+        raise ParameterError(f"{where}: grid must list entries ({{wall: NAME, s_sf: [...]}})")
+    for n, entry in enumerate(entries):
+        at = f"{where} grid entry {n + 1}"
+        if not isinstance(entry, dict) or "wall" not in entry:
+            raise ParameterError(f"{at}: an entry needs a wall (one of {', '.join(walls) or 'none defined'})")
+        names = entry["wall"] if isinstance(entry["wall"], list) else [entry["wall"]]
+        if "name" in entry and len(names) != 1:
+            raise ParameterError(f"{at}: a name keys the runs of one wall, not of {names}")
+        for wname in names:
+            if wname not in walls:
+                raise ParameterError(f"{at}: unknown wall {wname!r}: choose one of {', '.join(walls)} "
+                                     f"(config/config.yaml {campaign}.walls)")
+            wall = walls[wname] or {}
+            params = str(wall.get("params", "calibrated"))
+            try:
+                model_set(params)
+            except ParameterError as exc:
+                raise ParameterError(f"{at}: wall {wname!r}: {exc}") from None
+            label = str(entry.get("name", wname))
+            if not re.fullmatch(ENTRY_NAME, label):
+                raise ParameterError(f"{at}: name {label!r} must be letters, digits, dots and dashes "
+                                     "(it is a folder name; no underscores)")
+            scene = {**(wall.get("scene") or {}), **(entry.get("scene") or {})}
+            variables = {**(wall.get("vars") or {}), **(entry.get("vars") or {})}
+            for opt in scene:
+                if opt in RULE_SCENE_OPTIONS:
+                    raise ParameterError(f"{at}: scene option {opt!r} is set by the size (box, lz, "
+                                         "wall_thickness, gap, prewet), not by a wall")
+            if scene:
+                known_options = known_options or scene_droplet_options()
+                unknown = sorted(set(scene) - known_options)
+                if unknown:
+                    raise ParameterError(f"{at}: wall {wname!r}: {', '.join(unknown)} is no option of pfsph scene "
+                                         f"droplet (its options: {', '.join(sorted(known_options - set(RULE_SCENE_OPTIONS)))})")
+            for var in variables:
+                if var in RULE_VARS:
+                    raise ParameterError(f"{at}: deck variable {var!r} is set by the workflow")
+            if "s_sf" in entry:
+                pairs = [(s, None) for s in _number_list(at, "s_sf", entry["s_sf"])]
+            elif "theta0" in entry:
+                if params != "calibrated":
+                    raise ParameterError(f"{at}: theta0 maps to s_sf for the calibrated set only; give s_sf for "
+                                         f"wall {wname!r} (params {params})")
+                pairs = [(s_sf_for_theta(t), float(t)) for t in _number_list(at, "theta0", entry["theta0"])]
+            else:
+                raise ParameterError(f"{at}: give s_sf (or theta0, with the calibrated set)")
+            radii = _number_list(at, "radius", entry.get("radius", sc.get("radius")))
+            alphas = [check_inclination(a) for a in _number_list(at, "alpha", entry.get("alpha", sc.get("alpha")),
+                                                                  positive=False)]
+            mus = _number_list(at, "viscosity mu", entry.get("mu", sc.get("mu")))
+            prewet = float(entry.get("prewet", sc.get("prewet", 0.0)) or 0.0)
+            if not (math.isfinite(prewet) and prewet >= 0):
+                raise ParameterError(f"{at}: prewet (film thickness T) must be >= 0 h, got {prewet!r}")
+            if prewet >= film_cut:
+                raise ParameterError(f"{at}: prewet T = {prewet:g} h reaches the film cut of the analysis "
+                                     f"(film_height {film_cut:g} h): the film would count as drop; raise film_height")
+            for s_sf, theta in pairs:
+                theta = theta if theta is not None else _theta_of(wall, params, s_sf)
+                for r in radii:
+                    footprint = 2.0 * cap_base_radius(r, theta if theta is not None else LOWEST_THETA)
+                    if footprint + 1.0 > min(box):
+                        raise ParameterError(
+                            f"{at}: a drop of R = {r:g} h at theta0 = {theta if theta is not None else LOWEST_THETA:g} "
+                            f"deg rests on a footprint {footprint:.1f} h wide, which with the kernel support (1 h) "
+                            f"does not fit the {box[0]:g} x {box[1]:g} h box")
+                    for alpha in alphas:
+                        for mu in mus:
+                            run = WallRun(campaign, size, label, wname, params, r, s_sf, theta, alpha, mu, prewet,
+                                          tuple(scene.items()), tuple(variables.items()))
+                            if run.key in seen:
+                                raise ParameterError(f"{at}: run {run.key} is also in grid entry {seen[run.key]}: "
+                                                     "give one of them another name")
+                            seen[run.key] = n + 1
+                            runs.append(run)
+    return runs
+
+
+def film_particles(prewet: float, box, density: float = NUMBER_DENSITY) -> int:
+    """Particles of a film of thickness ``prewet`` (h) on a ``box = (LX, LY)`` wall (:func:`pfsph.scene.prewet`)."""
+    return round(density * float(prewet) * float(box[0]) * float(box[1]))
+
+
+def wall_estimate(config: dict, campaign: str, size: str, throughput: dict | None = None) -> dict:
+    """Runs, particle-steps and core-hours of one size of the prewetted or rough campaign.
+
+    The fluid of a run is its drop and its film; its wall, the flat wall of the size's box and thickness,
+    deeper by six rms heights on a rough wall (peak to valley of a Gaussian height field).  A wall whose
+    density is summed (the paper's set, eq. 16) costs ``wall_summed`` particle-steps per second, its
+    wall-wall pairs counted; a constant-density wall ``wall`` (they are excluded).
+
+    Returns
+    -------
+    dict
+        ``runs``, ``steps_per_run``, ``particle_steps``, ``fluid_particle_steps``, ``core_hours``,
+        ``max_run_core_hours``.
+    """
+    tp = dict(throughput or config["throughput"])
+    sc = wall_size_config(config, campaign, size)
+    runs = wall_grid(config, campaign, size)
+    steps = run_steps(sc)
+    core_s = psteps = fsteps = longest = 0.0
+    for run in runs:
+        nf = fluid_particles(run.R) + film_particles(run.prewet, sc["box"])
+        depth = float(sc.get("wall_thickness", 1.0)) + 6.0 * float(dict(run.scene).get("rms", 0.0) or 0.0)
+        nw = wall_particles(sc["box"], depth)
+        wall_rate = float(tp.get("wall_summed", tp["wall"])) if run.model.wall == "summed" else float(tp["wall"])
+        seconds = steps * (nf / float(tp["fluid"]) + nw / wall_rate)
+        core_s += seconds
+        longest = max(longest, seconds)
+        psteps += steps * (nf + nw)
+        fsteps += steps * nf
+    return {"runs": len(runs), "steps_per_run": steps, "particle_steps": psteps, "fluid_particle_steps": fsteps,
+            "core_hours": core_s / 3600.0, "max_run_core_hours": longest / 3600.0}
+
+
+def regime_sources(config: dict, size: str) -> list:
+    """The tables the regime map of ``size`` is drawn from: ``{"table": path, "optional": bool, ...}``."""
+    sc = wall_size_config(config, "regime", size)
+    sources = sc.get("sources")
+    if not isinstance(sources, list) or not sources:
+        raise ParameterError(f"regime/{size}: sources must list the tables of the map ({{table: PATH}})")
+    out = []
+    for n, src in enumerate(sources):
+        if not isinstance(src, dict) or "table" not in src:
+            raise ParameterError(f"regime/{size} source {n + 1}: needs a table (a results CSV, {{size}} for the size)")
+        out.append({**src, "table": str(src["table"]).format(size=size), "optional": bool(src.get("optional", False))})
+    return out

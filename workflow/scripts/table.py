@@ -19,6 +19,8 @@ from pathlib import Path
 
 #: the first columns, in this order; the analysis' columns follow, then the cost
 KEY = ["name", "campaign", "size", "R", "theta0", "s_sf", "alpha", "mu"]
+#: and the wall of a run of sections 5-6 (prewetted, rough), where its record has them
+WALL_KEY = ["entry", "wall", "params", "prewet", "hurst"]
 COST = ["particles", "fluid_particles", "wall_particles", "steps", "steps_run", "resumed_from_step",
         "attempts", "wall_s", "lammps_wall_s", "cores", "core_hours", "particle_steps_per_core_s",
         "deck", "host", "slurm_job_id"]
@@ -42,8 +44,11 @@ def row(run_json: Path, analysis_json: Path) -> dict:
     run = json.loads(run_json.read_text())
     analysis = flatten(json.loads(analysis_json.read_text()))
     key = Path(run_json).parent.name
+    if run.get("entry"):  # runs of sections 5-6: <campaign>/<size>/<entry>/<key>
+        key = f"{run['entry']}/{key}"
     r = {"name": f"{run.get('campaign')}/{key}"}
     r.update({k: run.get(k) for k in KEY[1:]})
+    r.update({k: run.get(k) for k in WALL_KEY if k in run})
     r.update({k: v for k, v in analysis.items() if k not in r and k not in COST})
     if run.get("wall_s") and run.get("cores"):
         r["core_hours"] = round(run["wall_s"] * run["cores"] / 3600.0, 6)

@@ -16,6 +16,8 @@ Modules, one per measurement:
 * :mod:`~pfsph.analysis.dimensionless` -- Bo, Bo', Ca, Re, capillary length, scaling fits
 * :mod:`~pfsph.analysis.critical` -- critical drops (section 4.1): contact-line onsets, theta_max/theta_min, Bo'
 * :mod:`~pfsph.analysis.structure` -- fluid at rest: g(r), Steinhardt q4/q6, mean-square displacement
+* :mod:`~pfsph.analysis.campaign_tables` -- across the runs of the campaign tables: gamma, velocity ratios,
+  Re_max and the trailing-film regime (sections 5-6, Fig. 16; ``from pfsph.analysis import campaign_tables``)
 
 and beneath them :mod:`~pfsph.analysis.drop` (main drop, clusters, periodic images, wall level),
 :mod:`~pfsph.analysis.base` (the shared ``DropAnalysis``) and :mod:`~pfsph.analysis.synthetic`

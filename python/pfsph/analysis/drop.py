@@ -200,8 +200,9 @@ def select_drop(fluid, lengths, wall_level=None, cutoff=0.6, film_height=None, c
         Fluid positions, h.
     lengths : array_like
         Box lengths, h.
-    wall_level : float, optional
-        Top of the wall, h; needed with ``film_height``.
+    wall_level : float or numpy.ndarray of shape (N,), optional
+        Top of the wall, h, or the wall's height under each fluid particle (a rough wall,
+        :class:`SurfaceMap`); needed with ``film_height``.
     cutoff : float, optional
         Cluster linking distance, h.
     film_height : float, optional
@@ -220,7 +221,8 @@ def select_drop(fluid, lengths, wall_level=None, cutoff=0.6, film_height=None, c
     if film_height is not None:
         if wall_level is None:
             raise ParameterError("select_drop needs wall_level when film_height is given")
-        heights, (i, j), _ = column_heights(fluid[mask], wall_level, lengths, cell)
+        level = np.asarray(wall_level, dtype=float)
+        heights, (i, j), _ = column_heights(fluid[mask], level[mask] if level.ndim else level, lengths, cell)
         tall = np.nan_to_num(heights, nan=-np.inf) >= film_height
         keep = tall[i, j]
         if not np.any(keep):
@@ -293,7 +295,7 @@ class MainDrop:
         return self.positions.mean(axis=0)
 
 
-def main_drop(fluid, lengths, wall=None, cutoff=0.6, film_height=None, cell=1.0):
+def main_drop(fluid, lengths, wall=None, cutoff=0.6, film_height=None, cell=1.0, surface=None):
     """The main drop of one frame: largest cluster, film cut, made whole, centred.
 
     Parameters
@@ -312,6 +314,9 @@ def main_drop(fluid, lengths, wall=None, cutoff=0.6, film_height=None, cell=1.0)
         (see :func:`select_drop`).
     cell : float, optional
         Cell size of the column-height map of the film cut, h.
+    surface : SurfaceMap, optional
+        The wall's height under any point (a rough wall): the film cut measures columns above it,
+        and :attr:`MainDrop.wall_top` is its highest point; ``wall`` is then not needed.
 
     Returns
     -------
@@ -324,8 +329,81 @@ def main_drop(fluid, lengths, wall=None, cutoff=0.6, film_height=None, cell=1.0)
     """
     fluid = _positions(fluid)
     lengths = np.asarray(lengths, dtype=float)[:3]
-    top = None if wall is None else wall_top(_positions(wall))
-    mask = select_drop(fluid, lengths, top, cutoff, film_height, cell)
+    if surface is not None:
+        top, level = surface.top, surface(fluid[:, 0], fluid[:, 1])
+    else:
+        top = level = None if wall is None else wall_top(_positions(wall))
+    mask = select_drop(fluid, lengths, level, cutoff, film_height, cell)
     pts = fluid[mask]
     center = periodic_center(pts, lengths)
     return MainDrop(make_whole(pts, lengths, center), mask, center, top)
+
+
+class SurfaceMap:
+    """The height of a wall's top under any x-y point: for walls that are not flat (rough walls).
+
+    The wall particles are binned into x-y cells of about ``cell``; a cell's height is its highest
+    wall particle (a cell without one takes the highest of its neighbours).  The height under a
+    point is the highest of the 3 x 3 cells around the point's cell: a fluid particle rests on the
+    highest wall particle within about one cell, not only on the one below it.  x and y are periodic.
+
+    Parameters
+    ----------
+    wall_points : numpy.ndarray, shape (M, 3)
+        Wall particle positions, h (a scene's data file: :meth:`from_data`).
+    lengths : array_like
+        Box lengths (x, y periodic), h; the box starts at ``origin``.
+    cell : float, optional
+        Cell edge, h (default 0.3: about the particle spacing of a wall of density 39.2, so that each
+        cell holds a particle column).
+    origin : array_like, optional
+        Lower box corner in x, y, h.
+    """
+
+    def __init__(self, wall_points, lengths, cell=0.3, origin=(0.0, 0.0)):
+        pts = _positions(wall_points)
+        if len(pts) == 0:
+            raise EmptyClusterError("a surface map needs wall particles; none given")
+        if not (np.isfinite(cell) and cell > 0):
+            raise ParameterError(f"surface map cell must be a positive number of h, got {cell!r}")
+        self.lengths = np.asarray(lengths, dtype=float)[:2]
+        self.origin = np.asarray(origin, dtype=float)[:2]
+        self.shape = tuple(max(1, int(self.lengths[k] // cell)) for k in range(2))
+        i, j = self._cells(pts[:, 0], pts[:, 1])
+        tops = np.full(self.shape, -np.inf)
+        np.maximum.at(tops, (i, j), pts[:, 2])
+        for _ in range(max(self.shape)):  # cells without a wall particle: their neighbours' height
+            empty = ~np.isfinite(tops)
+            if not empty.any():
+                break
+            tops[empty] = self._around(tops)[empty]
+        self.cell_tops = tops
+        self.tops = self._around(tops)
+        self.top = float(tops.max())
+
+    @staticmethod
+    def _around(tops):
+        return np.max([np.roll(np.roll(tops, di, 0), dj, 1) for di in (-1, 0, 1) for dj in (-1, 0, 1)], axis=0)
+
+    def _cells(self, x, y):
+        cells = []
+        for k, v in enumerate((x, y)):
+            frac = np.mod(np.asarray(v, dtype=float) - self.origin[k], self.lengths[k]) / self.lengths[k]
+            cells.append(np.minimum((frac * self.shape[k]).astype(int), self.shape[k] - 1))
+        return cells
+
+    def __call__(self, x, y):
+        """The wall's height under the points (x, y), h (periodic: any x, y)."""
+        i, j = self._cells(x, y)
+        return self.tops[i, j]
+
+    @classmethod
+    def from_data(cls, path, cell=0.3, wall_type=WALL_TYPE):
+        """The surface of the wall of a LAMMPS data file (a scene of :mod:`pfsph.scene`)."""
+        from ..dumpio import read_data
+
+        scene = read_data(path)
+        wall = scene.positions[scene.types == wall_type]
+        if len(wall) == 0:
+            raise EmptyClusterError(f"data file {str(path)!r} holds no wall particles (type {wall_type})")
+        return cls(wall, scene.lengths, cell=cell, origin=scene.box[:2, 0])

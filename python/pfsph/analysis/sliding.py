@@ -40,6 +40,19 @@ needs windows of many row jumps (the paper's runs are 1800 time units long).  At
   frame (the drop at rest, before it slides: the baseline of the method, the rim cells that
   the film cut takes from the drop itself).
 
+On a **prewetted** wall (section 5) the film is fluid from the start: give its particle count
+(``film_particles``, the scene's fluid less its drop) and V, Bo and Re are the drop's, ``V = (N -
+N_film) m / rho``.  The trail and film fractions then count the initial film too; the measures
+relative to it are the **deposit**: the drop's mass lost between the first frames (the drop at
+rest, before the tilt) and the last ones, over its mass at the start (``deposit_fraction``;
+negative where the drop took up more film than it left), and that mass spread over the area it
+swept, footprint width times front travel, as a mass-equivalent thickness (``deposit_thickness``).
+They are differences from the first frames on a dry wall too, so the rim that the film cut takes
+from a resting drop cancels, and dry and prewetted runs compare directly.  On a **rough** wall
+(section 6) give the wall's :class:`~pfsph.analysis.drop.SurfaceMap` (``surface``, from the scene's
+data file): heights (contact line, film cut, film) are measured above the wall under each particle,
+not above the highest wall particle.
+
 Times: with ``fix pfsph/dt`` the time step varies; give the times of the dump's frames
 (:func:`log_times` reads them from the run's logs).  A run resumed from a restart writes a second
 dump: :func:`join_dumps` joins the dumps of one run by step.
@@ -393,6 +406,12 @@ class SlidingDrop(DropAnalysis):
         resting cap instead of 0.9 %), not less.
     max_height : float, optional
         Trail fluid within this height of the wall is film (:class:`~pfsph.analysis.film.FilmAnalysis`), h.
+    film_particles : int, optional
+        Fluid particles of a prewetted wall's film at the start (the scene's fluid less its drop): left
+        out of the drop volume V (default 0: a dry wall).
+    surface : SurfaceMap, optional
+        The wall's height under any point (:class:`~pfsph.analysis.drop.SurfaceMap`), for a wall that
+        is not flat; the trajectory then needs no wall particles.
 
     Attributes
     ----------
@@ -427,8 +446,9 @@ class SlidingDrop(DropAnalysis):
                  g=PAPER.g_sliding, sigma=CALIBRATED.sigma, density=CALIBRATED.number_density, times=None,
                  window=None, fraction=PLATEAU_FRACTION, min_duration=None, min_travel=1.0, detect="com",
                  contact_height=0.35,
-                 n_edge=5, cluster_cutoff=0.6, film_height=0.6, cell=1.0, max_height=1.5, verbose=False):
-        super().__init__(atoms, fluid, wall, wall_required=True, verbose=verbose)
+                 n_edge=5, cluster_cutoff=0.6, film_height=0.6, cell=1.0, max_height=1.5, film_particles=0,
+                 surface=None, verbose=False):
+        super().__init__(atoms, fluid, wall, wall_required=surface is None, verbose=verbose)
         self.alpha = check_inclination(alpha)
         for name, value in (("mu", mu), ("g", g), ("sigma", sigma), ("density", density),
                             ("contact_height", contact_height), ("film_height", film_height),
@@ -447,6 +467,16 @@ class SlidingDrop(DropAnalysis):
         self._window, self._fraction, self._min_duration, self._min_travel = window, fraction, min_duration, min_travel
         self._contact, self._n_edge, self._cutoff = float(contact_height), int(n_edge), float(cluster_cutoff)
         self._film, self._maxh, self._cell = float(film_height), float(max_height), float(cell)
+        n_film = film_particles
+        if isinstance(n_film, float) and n_film.is_integer():
+            n_film = int(n_film)
+        if not isinstance(n_film, (int, np.integer)) or isinstance(n_film, bool) or not 0 <= n_film < self.fluid.n_atoms:
+            raise ParameterError(f"film_particles must be a whole number from 0 to the {self.fluid.n_atoms} fluid "
+                                 f"particles less the drop, got {film_particles!r}")
+        self._n_film = int(n_film)
+        if surface is not None and not callable(surface):
+            raise ParameterError(f"surface must be a SurfaceMap (the wall's height under x, y), got {surface!r}")
+        self._surface = surface
 
     def _prepare(self):
         super()._prepare()
@@ -458,13 +488,15 @@ class SlidingDrop(DropAnalysis):
             self._lengths = lengths
         fluid = self.fluid.positions.astype(float)
         drop = dropmod.main_drop(fluid, lengths, wall=self.wall, cutoff=self._cutoff, film_height=self._film,
-                                 cell=self._cell)
+                                 cell=self._cell, surface=self._surface)
+        # height above the wall: its top layer (flat), or the wall under each particle (surface map)
+        above = fluid[:, 2] - (drop.wall_top if self._surface is None else self._surface(fluid[:, 0], fluid[:, 1]))
         pos, com = drop.positions, drop.com
-        contact = pos[pos[:, 2] - drop.wall_top <= self._contact]
+        contact = pos[above[drop.mask] <= self._contact]
         values = {"com": com, "n_drop": drop.n_particles, "n_contact": len(contact)}
         rest = ~drop.mask
         values["trail_fraction"] = rest.sum() / len(fluid)
-        values["film_fraction"] = (rest & (fluid[:, 2] - drop.wall_top <= self._maxh)).sum() / len(fluid)
+        values["film_fraction"] = (rest & (above <= self._maxh)).sum() / len(fluid)
         if len(contact):
             along = np.sort(contact[:, 0] - com[0])
             k = min(self._n_edge, along.size)
@@ -522,11 +554,12 @@ class SlidingDrop(DropAnalysis):
             rear_ratio, front_ratio, area), ``footprint_last``, ``trail_fraction`` (mean over the
             plateau), ``trail_fraction_last``, ``trail_fraction_start``, ``film_fraction``
             (likewise, on the wall only), ``film_fraction_last``, ``window``, ``alpha``, ``mu``,
-            ``g``, ``sigma``, ``density``, ``thresholds``, ``units``.
+            ``g``, ``sigma``, ``density``, ``thresholds``, ``units``; ``film_particles`` (left out of
+            ``volume``), ``surface`` (flat or local), and the deposit (:meth:`deposit`).
         """
         r = self.results
         n_fluid = int(self.fluid.n_atoms)
-        volume = n_fluid / self.density
+        volume = (n_fluid - self._n_film) / self.density
         bo = dimensionless.bond_number(self.density, self.g, volume, self.sigma)
         bo_sin = bo * math.sin(math.radians(self.alpha))
         p = r.plateau
@@ -548,6 +581,9 @@ class SlidingDrop(DropAnalysis):
         out["trail_fraction_last"] = float(r.trail_fraction[-1])
         out["film_fraction_last"] = float(r.film_fraction[-1])
         out["detect"] = self._detect
+        out["film_particles"] = self._n_film
+        out["surface"] = "flat (the wall's top layer)" if self._surface is None else "local (surface map)"
+        out.update(self.deposit())
         if not p.found:
             out.update(v=None, v_err=None, v_com=None, v_com_err=None, v_mm_s=None, v_mm_s_err=None, ca=None,
                        ca_err=None, re=None, re_err=None,
@@ -565,6 +601,32 @@ class SlidingDrop(DropAnalysis):
                    trail_fraction=float(np.mean(r.trail_fraction[idx])),
                    film_fraction=float(np.mean(r.film_fraction[idx])))
         return out
+
+    def deposit(self, frames=5):
+        """Fluid the drop left on the wall: its mass lost between the first and the last frames.
+
+        Medians over the first and the last ``k = min(frames, max(1, n_frames // 10))`` frames.
+
+        Returns
+        -------
+        dict
+            ``drop_particles_start``, ``drop_particles_end``; ``deposit_fraction``: (start - end) /
+            start, negative where the drop took up film; ``travel`` (front, h); ``deposit_thickness``:
+            the lost mass over the swept area (median footprint width of the last frames times the
+            travel) as a mass-equivalent thickness, h (None below 1 h of travel).
+        """
+        r = self.results
+        k = min(int(frames), max(1, self.n_frames // 10))
+        n0, n1 = float(np.median(r.n_drop[:k])), float(np.median(r.n_drop[-k:]))
+        front = r.front[np.isfinite(r.front)]
+        travel = float(np.median(front[-k:]) - np.median(front[:k])) if front.size else float("nan")
+        width = float(np.nanmedian(r.width[-k:])) if np.isfinite(r.width[-k:]).any() else float("nan")
+        thickness = None
+        if np.isfinite(travel) and travel >= 1.0 and np.isfinite(width) and width > 0:
+            thickness = (n0 - n1) / (self.density * width * travel)
+        return {"drop_particles_start": n0, "drop_particles_end": n1,
+                "deposit_fraction": (n0 - n1) / n0 if n0 > 0 else None,
+                "travel": travel if np.isfinite(travel) else None, "deposit_thickness": thickness}
 
 
 def analyze_run(dumps, logs=None, *, alpha, mu, start=None, stop=None, step=None, verbose=False, **kwargs):
