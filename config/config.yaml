@@ -179,7 +179,7 @@ prewetted:                       # section 5: the drop slides over a film of thi
       params: calibrated         # 40 and 25 deg, the paper's section-5 angles, are not reached by a tight wall
     paper:                       # the paper's literal set: 30 deg at s_sf = 0.05, but its under-dense face draws
       params: paper              # fluid into its top layer and pins the drop (docs/calibration.md 4.4)
-      theta0: {0.05: 30}         # measured (cap, R = 2 h); s_sf = 0.04 was not measured on its own
+      theta0: {0.04: 45, 0.05: 32}  # measured, advancing cap, R = 2 h (docs/calibration.md 4.6; 46 and 38 at 2.5 h)
   sizes:
     smoke:                       # CI: every stage in seconds; not physics
       grid:
@@ -215,7 +215,7 @@ prewetted:                       # section 5: the drop slides over a film of thi
         - {wall: paper, s_sf: [0.05]}
         - {wall: paper, name: paper-dry, s_sf: [0.05], prewet: 0}
         - {wall: calibrated, s_sf: [0.06], alpha: [90]}
-      prewet: 0.4                # set from the dry runs' trailing films (docs/films_roughness.md, "Films")
+      prewet: 0.3                # from the dry runs' trailing films: one layer (docs/films_roughness.md, "Films")
       radius: [2]
       alpha: [40, 65, 90]
       mu: [0.1]
@@ -235,7 +235,7 @@ prewetted:                       # section 5: the drop slides over a film of thi
         - {wall: paper, s_sf: [0.04, 0.05]}
         - {wall: paper, name: paper-dry, s_sf: [0.04, 0.05], prewet: 0}
         - {wall: calibrated, s_sf: [0.06]}     # its dry line: the inclined paper campaign (same numerics)
-      prewet: 0.4
+      prewet: 0.3                # from the dry runs' trailing films (docs/films_roughness.md, "Films")
       radius: [1.77, 2.28, 2.79, 3.3, 3.81, 4.32, 4.83, 5.34, 5.85]
       alpha: [10, 20, 30, 40, 50, 60, 70, 80, 90]
       mu: [0.01, 0.03, 0.1]
@@ -268,7 +268,7 @@ rough:                           # section 6: self-affine rough walls of Hurst e
     zeta0.75: {params: calibrated, scene: {wall: rough, hurst: 0.75, rms: 0.5, lambda_max: 12, wall_seed: 6},
                vars: {leakzwall: "local 0.3"}}
     # half the amplitude, about one particle spacing: on the laptop's R = 2 h drops rms 0.5 h pins almost
-    # every drop (docs/films_roughness_campaigns.md), which the paper sees only at 60 deg
+    # every drop (docs/films_roughness.md, "Campaigns"), which the paper sees only at 60 deg
     zeta0.25-rms0.25: {params: calibrated, scene: {wall: rough, hurst: 0.25, rms: 0.25, lambda_max: 12, wall_seed: 6},
                        vars: {leakzwall: "local 0.3"}}
     zeta0.5-rms0.25:  {params: calibrated, scene: {wall: rough, hurst: 0.5, rms: 0.25, lambda_max: 12, wall_seed: 6},

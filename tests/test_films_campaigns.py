@@ -123,11 +123,11 @@ def test_regime_dry_run_needs_the_campaigns_tables(tmp_path):
 def test_grid_keys_walls_parameter_sets_and_s_sf():
     runs = wf.wall_grid(CONFIG, "prewetted", "paper")
     assert {(r.entry, r.params, r.s_sf, r.prewet) for r in runs} == {
-        ("paper", "paper", 0.04, 0.4), ("paper", "paper", 0.05, 0.4), ("paper-dry", "paper", 0.04, 0.0),
-        ("paper-dry", "paper", 0.05, 0.0), ("calibrated", "calibrated", 0.06, 0.4)}
+        ("paper", "paper", 0.04, 0.3), ("paper", "paper", 0.05, 0.3), ("paper-dry", "paper", 0.04, 0.0),
+        ("paper-dry", "paper", 0.05, 0.0), ("calibrated", "calibrated", 0.06, 0.3)}
     r = next(r for r in runs if r.entry == "paper" and r.s_sf == 0.05)
-    assert r.theta0 == 30.0 and r.model.wall == "summed" and r.model.sigma == pytest.approx(0.131)
-    assert r.key.startswith("paper/T0.4_R1.77_ssf0.05_a10_mu0.01") and r.scene_key == "paper_T0.4_R1.77"
+    assert r.theta0 == 32.0 and r.model.wall == "summed" and r.model.sigma == pytest.approx(0.131)
+    assert r.key.startswith("paper/T0.3_R1.77_ssf0.05_a10_mu0.01") and r.scene_key == "paper_T0.3_R1.77"
     rough = wf.wall_grid(CONFIG, "rough", "paper")
     assert {(r.wall, r.hurst) for r in rough} == {("smooth", None), ("zeta0.25", 0.25), ("zeta0.5", 0.5),
                                                   ("zeta0.75", 0.75)}
