@@ -68,6 +68,9 @@ CASES = {
     "R2-rep10-up": (R2, {"wall": "constant", "slist": "0.06 0.07 0.08 0.09 0.10 0.11 0.12", **REP, **HELD}),
     "R2-rep10-down": (R2, {"wall": "constant", "slist": "0.12 0.11 0.10 0.09 0.08 0.07 0.06", **REP, **HELD}),
     "R2.5-rep10-up": (R25, {"wall": "constant", "slist": "0.06 0.07 0.08 0.09 0.10 0.11 0.12", **REP, **HELD}),
+    # an amorphous wall relaxed to a nearest distance of 0.85 spacings (no lattice hollows; pfsph.scene.flat_wall)
+    "R2-amorphous-up": (R2, {"wall": "constant", "slist": "0.06 0.07 0.08 0.09 0.10", "wall_placement": "amorphous",
+                             **HELD}),
     # the summed wall with the calibrated s_ff
     "R2-summed-cal-up": (R2, {"wall": "summed", "slist": "0.01 0.02 0.04 0.06", **HELD}),
 }
