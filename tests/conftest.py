@@ -354,6 +354,39 @@ def write_data(
 # kernel module
 
 
+
+#: the calibrated model (``-var params``) on ``-var data``: ``run 0`` and a dump of every atom's force, rho and P
+_STEP0 = """include ${params}
+units lj
+atom_style atomic
+atom_modify map yes
+boundary p p m
+read_data ${data}
+comm_modify vel yes
+neighbor 0.2 bin
+group fluid type 1
+group wall type 2
+velocity fluid create 0.05 4928 loop geom
+pair_style pfsph 1.0 cohesion ${cohesion}
+pair_coeff 1 1 ${s} 0.1
+pair_coeff 1 2 @S_SF@ 0.1
+pair_coeff 2 2 0.0 0.1
+if "${wall} == constant" then &
+  "fix dens all pfsph/density eos vdw ${kT} ${avdw} ${bvdw} scale ${scale} constant wall ${rhowall}" &
+  "neigh_modify exclude type 2 2" &
+else &
+  "fix dens all pfsph/density eos vdw ${kT} ${avdw} ${bvdw} scale ${scale}"
+@EXTRA@fix nve fluid nve
+run 0
+write_dump all custom forces.txt id type x y z fx fy fz f_dens[1] f_dens[2] modify format float %.17g sort id
+"""
+
+
+def step0_deck(s_sf: float, extra: str = "") -> str:
+    """A deck that evaluates the forces once (``run 0``) with fluid-wall strength ``s_sf`` and writes
+    ``forces.txt`` (id type x y z fx fy fz rho P, sorted by id); ``extra`` goes before the integrator."""
+    return _STEP0.replace("@S_SF@", f"{s_sf:g}").replace("@EXTRA@", extra)
+
 def load_kernel():
     """``python/pfsph/kernel.py`` loaded by path as module ``pfsph_kernel_src``."""
     name = "pfsph_kernel_src"

@@ -34,7 +34,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import read_dump, run_lammps
+from conftest import read_dump, run_lammps, step0_deck
 
 from pfsph import scene
 from pfsph.params import include_path
@@ -142,36 +142,13 @@ def test_the_drop_moves_lists_are_rebuilt_and_wall_atoms_switch(slide_pair):
 
 # ----------------------------------------------------------------------------- (b) step-0 forces
 
-STEP0 = """include ${params}
-units lj
-atom_style atomic
-atom_modify map yes
-boundary p p m
-read_data ${data}
-comm_modify vel yes
-neighbor 0.2 bin
-group fluid type 1
-group wall type 2
-velocity fluid create 0.05 4928 loop geom
-pair_style pfsph 1.0 cohesion ${cohesion}
-pair_coeff 1 1 ${s} 0.1
-pair_coeff 1 2 0.035 0.1
-pair_coeff 2 2 0.0 0.1
-if "${wall} == constant" then &
-  "fix dens all pfsph/density eos vdw ${kT} ${avdw} ${bvdw} scale ${scale} constant wall ${rhowall}" &
-  "neigh_modify exclude type 2 2" &
-else &
-  "fix dens all pfsph/density eos vdw ${kT} ${avdw} ${bvdw} scale ${scale}"
-if "${mode} != no" then &
+STEP0 = step0_deck(0.035, extra="""if "${mode} != no" then &
   "group active union fluid" &
   "atom_modify first active" &
   "neigh_modify include active" &
   "comm_modify group active"
 if "${mode} == yes" then "fix act wall pfsph/wall/active fluid"
-fix nve fluid nve
-run 0
-write_dump all custom forces.txt id type x y z fx fy fz f_dens[1] f_dens[2] modify format float %.17g sort id
-"""
+""")
 
 
 @pytest.fixture(scope="module")

@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from conftest import read_dump, run_lammps
+from conftest import read_dump, run_lammps, step0_deck
 
 from pfsph import cli, params, scene
 from pfsph.errors import ParameterError
@@ -125,30 +125,7 @@ def naive_cut(full, depth=1.0):
                        full.surface, height_map=full.height_map, density=full.density)
 
 
-STEP0 = """include ${params}
-units lj
-atom_style atomic
-atom_modify map yes
-boundary p p m
-read_data ${data}
-comm_modify vel yes
-neighbor 0.2 bin
-group fluid type 1
-group wall type 2
-velocity fluid create 0.05 4928 loop geom
-pair_style pfsph 1.0 cohesion ${cohesion}
-pair_coeff 1 1 ${s} 0.1
-pair_coeff 1 2 0.05 0.1
-pair_coeff 2 2 0.0 0.1
-if "${wall} == constant" then &
-  "fix dens all pfsph/density eos vdw ${kT} ${avdw} ${bvdw} scale ${scale} constant wall ${rhowall}" &
-  "neigh_modify exclude type 2 2" &
-else &
-  "fix dens all pfsph/density eos vdw ${kT} ${avdw} ${bvdw} scale ${scale}"
-fix nve fluid nve
-run 0
-write_dump all custom forces.txt id type x y z fx fy fz f_dens[1] f_dens[2] modify format float %.17g sort id
-"""
+STEP0 = step0_deck(0.05)
 
 
 def wetted(wall, drop):
