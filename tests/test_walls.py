@@ -12,6 +12,8 @@ mass, the amorphous wall.
 * A wall of its own number density and mass (``flat_wall(density=, mass=)``, ``--wall-refine``) keeps the
   mass in the data file and under a drop.
 * The amorphous wall: its density, nearest distance, top layer and reproducibility.
+* A drop slides slower on a rough wall than on the smooth wall at the same parameters (a real run of
+  ``inputs/sliding_drop.lmp`` on each, the rough campaign's wall at smoke size).
 """
 
 from __future__ import annotations
@@ -26,9 +28,10 @@ from scipy.spatial import cKDTree
 
 from conftest import read_dump, run_lammps, step0_deck
 
-from pfsph import cli, params, scene
+from pfsph import cli, dumpio, params, scene
 from pfsph.errors import ParameterError
 from pfsph.params import include_path
+from pfsph.run import find_deck, run_deck
 from pfsph.scene.walls import AMORPHOUS_MIN_DISTANCE, WALL_DEPTH, column_grid
 
 TOL_FORCES = 1e-12
@@ -436,3 +439,33 @@ def test_cli_amorphous_wall(tmp_path, capsys):
     assert meta["parameters"]["placement"] == "amorphous" and meta["seed"] == 3
     np.testing.assert_allclose(scene.flat_wall(6.0, 6.0, placement="amorphous", seed=3).metadata["measured"]["nearest"],
                                meta["measured"]["nearest"])
+
+
+# ----------------------------------------------------------------------------- a drop on a rough wall
+
+
+#: stages of inputs/sliding_drop.lmp for an R = 1.5 h drop at 80 deg (s_sf 0.035): g ten times the paper's so
+#: that it reaches about 0.05 h per time unit on the smooth wall within 1500 steps of slide
+ROUGH_SLIDE = {"s_sf": 0.035, "alpha": 90, "mu": 0.1, "g": 0.001, "eq": 100, "land": 300, "settle": 200,
+               "hold": 100, "tilt": 200, "steps": 1500, "every": 100, "restart_every": 5000}
+
+
+def slide_velocity(folder, wall, extra=()):
+    """Mean downhill centre-of-mass velocity over the second half of the slide stage, h per time unit."""
+    scene.place_droplet(wall, scene.droplet(radius=1.5), gap=0.0).write(folder / "drop.data")
+    run = run_deck(find_deck("sliding_drop.lmp"), folder, {"data": "drop.data", **ROUGH_SLIDE, **dict(extra)},
+                   timeout=300)
+    slide = dumpio.read_log(run.log)[-1]
+    assert slide["Step"][-1] == sum(ROUGH_SLIDE[k] for k in ("eq", "land", "settle", "hold", "tilt", "steps"))
+    return float(np.mean(slide["v_vxc"][len(slide["v_vxc"]) // 2:]))
+
+
+def test_a_drop_on_a_rough_wall_moves_slower_than_on_the_smooth_wall(tmp_path):
+    """The same drop, numerics and gravity on the flat wall and on the rough campaign's wall (zeta 0.5, rms
+    0.5 h, seed 6): on the flat wall it slides downhill (measured 0.04-0.05 h per time unit), on the rough
+    wall it moves at under half that (measured: pinned, < 0.01)."""
+    smooth = slide_velocity(tmp_path / "smooth", scene.flat_wall(8.0, 8.0, lz=8.0))
+    rough = slide_velocity(tmp_path / "rough", scene.rough_wall(8.0, 8.0, hurst=0.5, rms=0.5, lambda_max=8.0,
+                                                                 seed=6, lz=8.0), {"leakzwall": "local 0.3"})
+    assert smooth > 0.02, smooth
+    assert rough < 0.5 * smooth, (rough, smooth)
