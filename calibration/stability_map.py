@@ -19,7 +19,8 @@ against the stated tolerances (:data:`TOLERANCES`, also written on every row):
 * ``stable``: otherwise.
 
 ``detected_by`` says who saw a failure or an inaccuracy: ``check`` (fix pfsph/check stopped the run),
-``check-warning`` (it warned), ``density`` (fix pfsph/density stopped at the vdW singularity), ``lammps``
+``check-warning`` (it warned), ``deck-warning`` (the deck or its model set warned of a drop off the wall or
+of a cohesion normalisation the set was not calibrated with: pfsph.stability.DECK_WARNINGS), ``density`` (fix pfsph/density stopped at the vdW singularity), ``lammps``
 (another ERROR of LAMMPS), ``classifier`` (nothing was printed while the run ran: only the measurement
 after the run found it, i.e. a silent failure of the run-time checks) or ``-`` (stable).
 
@@ -46,6 +47,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import resource
 import shutil
 import sys
@@ -60,7 +62,8 @@ from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores  # noqa: E4
 from pfsph.dumpio import data_atom_count  # noqa: E402
 from pfsph.errors import UsageError  # noqa: E402
 from pfsph.run import LammpsRunError  # noqa: E402
-from pfsph.stability import FAILED, INACCURATE, STABLE, Verdict, classify_run, scan_log, scan_log_text  # noqa: E402
+from pfsph.stability import (DECK_WARNINGS, FAILED, INACCURATE, STABLE, Verdict, classify_run, scan_log,  # noqa: E402
+                             scan_log_text)
 
 ROOT = CampaignPaths.beside(__file__).root
 PATHS = CampaignPaths(root=ROOT, name="stability")  # results/stability/; runs under runs/stability/
@@ -137,12 +140,15 @@ def detected_by(logs, texts=()) -> tuple:
     scans = [scan_log(p) for p in logs] + [scan_log_text(t) for t in texts]
     errors = [e for s in scans for e in s.errors]
     warnings = [w for s in scans for w in s.warnings if "Fix pfsph/check" in w]
+    deck = [w for s in scans for w in s.warnings if any(re.search(p, w) for p in DECK_WARNINGS)]
     if errors:
         e = errors[0]
         who = "check" if "Fix pfsph/check" in e else "density" if "Fix pfsph/density" in e else "lammps"
         return who, e[:300]
     if warnings:
         return "check-warning", warnings[0][:300]
+    if deck:
+        return "deck-warning", deck[0][:300]
     return "", ""
 
 

@@ -7,6 +7,8 @@
 * the point classifier applies the stated tolerances (angle, leak) on top of the log's rules;
 * the smoke size runs two points of the time-step plane: f = 1 is stable, f = 8 without the acoustic limit fails
   and fix pfsph/density stops it at run time (about 30 s);
+* two silent failures of the map (the drop lifted off the wall by a lowered vdW scale, cohesion each with the
+  calibrated set) are warned by the deck and its include file and so classified inaccurate, at smoke size;
 * the committed laptop table (results/stability/map_laptop.csv) is what docs/stability.md says it is.
 """
 
@@ -20,7 +22,7 @@ import pytest
 from conftest import REPO
 
 from pfsph.campaign import ResultsTable
-from pfsph.stability import FAILED, INACCURATE, STABLE
+from pfsph.stability import FAILED, INACCURATE, STABLE, scan_log
 
 
 def _driver():
@@ -106,6 +108,25 @@ def test_smoke_runs_one_stable_and_one_failed_point(tmp_path):
     rows = table.rows()
     assert [r["stability"] for r in rows] == [STABLE, FAILED]
     assert all(r["theta_tol"] == "10" and r["leak_tol"] == "0" and float(r["core_s"]) > 0 for r in rows)
+
+
+def test_silent_failures_of_the_map_are_warned_at_smoke_size(tmp_path):
+    """Two of the map's silent failures now print a WARNING and are classified inaccurate by it: the vdW scale
+    at 0.8 S lifts the drop off the wall (measured 0.82 h; in contact 0.1-0.2 h), and cohesion each with the
+    calibrated set. The baseline point prints neither."""
+    d = _driver()
+    laptop = {p["name"]: p for p in d.points("laptop")}
+    table = ResultsTable(tmp_path / "map_smoke.csv")
+    baseline = d.run_one("smoke", d.points("smoke")[0], table, runs=tmp_path / "runs")
+    warned = scan_log(tmp_path / "runs" / baseline["name"] / "log.lammps").warnings
+    assert not [w for w in warned if "drop off the wall" in w or "WARNING: cohesion" in w], warned
+    lifted = d.run_one("smoke", laptop["S0.8"], table, runs=tmp_path / "runs")
+    assert lifted["stability"] == INACCURATE and lifted["detected_by"] == "deck-warning"
+    assert re.match(r"WARNING: drop off the wall at s_sf = 0.06, step \d+: its lowest particle is 0\.[5-9]\d* h",
+                    lifted["run_time_message"]), lifted["run_time_message"]
+    each = d.run_one("smoke", laptop["cohesion-each-ssf0.06"], table, runs=tmp_path / "runs")
+    assert each["stability"] == INACCURATE and each["detected_by"] == "deck-warning"
+    assert each["run_time_message"].startswith("WARNING: cohesion each with the calibrated set")
 
 
 def test_plot_stability_draws_the_rows_it_is_given(tmp_path):

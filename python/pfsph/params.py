@@ -205,6 +205,14 @@ def lammps_include(model: ModelSet) -> str:
     ]
     for name, (value, comment) in model.lammps_variables().items():
         lines.append(f"variable {name:9s}index {value:12s} # {comment}")
+    lines += [
+        f"# s_ff and sigma of this set belong to cohesion {model.cohesion}: the other normalisation gives another",
+        "# surface tension and other contact angles, which without this warning go unnoticed (docs/stability.md)",
+        f'if "${{cohesion}} != {model.cohesion}" then &',
+        f"  \"print 'WARNING: cohesion ${{cohesion}} with the {model.name} set, whose s_ff = {model.s_ff:g} and "
+        f"sigma = {model.sigma:g} belong to cohesion {model.cohesion}: sigma and the contact angles differ "
+        "(docs/stability.md)'\"",
+    ]
     return "\n".join(lines) + "\n"
 
 

@@ -53,6 +53,13 @@ CLASSES = (STABLE, INACCURATE, FAILED)
 
 #: a warning of fix pfsph/check (lammps-package/doc/fix_pfsph_check.rst): makes a completed run inaccurate
 CHECK_WARNING = r"Fix pfsph/check"
+#: the decks' warnings of a wrong answer the run-time checks cannot see (docs/stability.md, "silent failures"):
+#: a sessile drop that ended its stage off the wall (inputs/sessile_drop.lmp, -var liftoff), and a model set run
+#: with a cohesion normalisation its s_ff and sigma do not belong to (inputs/params_*.lmp); each makes a
+#: completed run inaccurate
+LIFTOFF_WARNING = r"drop off the wall at s_sf"
+COHESION_WARNING = r"cohesion \S+ with the \S+ set, whose"
+DECK_WARNINGS = (LIFTOFF_WARNING, COHESION_WARNING)
 #: the decks' own warning that a stage ended before it was stationary (inputs/critical_drop.lmp); not a
 #: default reason for "inaccurate" (pass it in ``inaccurate_warnings`` to make it one)
 NOT_STATIONARY = r"still moved .* after \d+ chunks"
@@ -218,7 +225,7 @@ def _first(lines, more="") -> str:
 
 
 def classify_run(logs=(), exit_code=None, quantity=None, reference=None, tolerance=None, relative=False,
-                 expected_steps=None, inaccurate_warnings=(CHECK_WARNING,), texts=()) -> Verdict:
+                 expected_steps=None, inaccurate_warnings=(CHECK_WARNING, *DECK_WARNINGS), texts=()) -> Verdict:
     """Classify one run as stable, inaccurate or failed (module docstring: the rules).
 
     Parameters
@@ -238,7 +245,7 @@ def classify_run(logs=(), exit_code=None, quantity=None, reference=None, toleran
         The last step the run should reach; fewer means it was cut short.
     inaccurate_warnings : sequence of str, optional
         Regular expressions: a ``WARNING`` line matching one makes a completed run inaccurate
-        (default: fix pfsph/check's); other warnings become notes.
+        (default: fix pfsph/check's and :data:`DECK_WARNINGS`); other warnings become notes.
     texts : sequence of str, optional
         Log texts instead of (or after) files, e.g. a run's captured screen output.
 
