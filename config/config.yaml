@@ -209,12 +209,16 @@ prewetted:                       # section 5: the drop slides over a film of thi
       # the calibrated set's dry line).  Three inclinations give gamma (eq. 31) on the paper's wall,
       # prewetted and dry, at mu = 0.1, where the paper finds the velocities nearly tripled; the
       # calibrated set's 60 deg drop, pinned on the dry wall at every alpha (inclined laptop), is run
-      # prewetted at 90 deg.  The other viscosities and the radii (the paper fits R > 4.31 h) are the
-      # paper size's.
+      # prewetted at 90 deg.  The lower viscosities of Figs. 14-15, mu = 0.03 and 0.01, at 90 deg only:
+      # each wall prewetted, and the paper's dry reference.  The radii (the paper fits R > 4.31 h) are
+      # the paper size's.
       grid:
         - {wall: paper, s_sf: [0.05]}
         - {wall: paper, name: paper-dry, s_sf: [0.05], prewet: 0}
         - {wall: calibrated, s_sf: [0.06], alpha: [90]}
+        - {wall: paper, s_sf: [0.05], alpha: [90], mu: [0.03, 0.01]}
+        - {wall: calibrated, s_sf: [0.06], alpha: [90], mu: [0.03, 0.01]}
+        - {wall: paper, name: paper-dry, s_sf: [0.05], prewet: 0, alpha: [90], mu: [0.03, 0.01]}
       prewet: 0.3                # from the dry runs' trailing films: one layer (docs/films_roughness.md, "Films")
       radius: [2]
       alpha: [40, 65, 90]

@@ -285,6 +285,34 @@ def test_prewetted_run_leaves_the_film_out_of_the_drop(tmp_path):
             sliding.SlidingDrop(u, alpha=90, mu=0.1, film_particles=bad)
 
 
+def test_a_drop_spread_into_a_film_is_an_outcome_not_an_error(tmp_path):
+    """A run whose fluid is a one-layer film in every frame (the paper set's dry drop at s_sf 0.05 after its
+    landing, measured) gives the outcome 'spread into a film' with V and Bo and no velocity, and the regime
+    map files it so; a drop that keeps its shape is an ordinary 'drop'."""
+    film = synthetic.film_on_wall(8.0, 8.0)
+    frames = []
+    for k in range(6):
+        p = film["positions"].copy()
+        p[film["types"] == 1, 0] += 0.05 * k  # the film creeps: still no column above film_height
+        frames.append((100 * k, synthetic.dump_table(p, film["types"])))
+    dumpio.write_dump(tmp_path / "film.dump", frames, film["box"])
+    run = sliding.SlidingDrop(dumpio.open_dump(tmp_path / "film.dump"), alpha=90, mu=0.1,
+                              times=np.arange(6) * 10.0).run()
+    s = run.results.summary
+    assert s["outcome"] == sliding.SPREAD and s["plateau"]["reason"] == sliding.SPREAD
+    assert s["frames_without_drop"] == 6 and s["spread_from_time"] == 0.0
+    assert s["v"] is None and s["re"] is None and s["deposit_fraction"] is None
+    assert s["volume"] == pytest.approx(film["n_film"] / NUMBER_DENSITY) and s["bo"] > 0
+    assert s["film_fraction_last"] == 1.0
+    row = {"plateau_reason": s["plateau"]["reason"]}
+    assert ct.classify(row) == sliding.SPREAD == ct.SPREAD and sliding.SPREAD in ct.REGIMES
+    assert math.isnan(ct.re_max(row)[0]) and ct.re_max(row)[1] == sliding.SPREAD
+    _shedding_drop(tmp_path / "drop.dump", shed=False)
+    drop = sliding.SlidingDrop(dumpio.open_dump(tmp_path / "drop.dump"), alpha=90, mu=0.1,
+                               times=np.arange(12) * 10.0, window=30.0).run().results.summary
+    assert drop["outcome"] == "drop" and drop["frames_without_drop"] == 0 and drop["spread_from_time"] is None
+
+
 def test_surface_map_of_a_rough_wall(tmp_path):
     wall = scene.rough_wall(12.0, 8.0, 0.5, 0.5, seed=2, lz=10.0)
     pts = wall.positions

@@ -38,6 +38,10 @@ class EmptyClusterError(PfsphError):
     """A selection (fluid particles, main drop, sphere of radius r_v) holds no particles."""
 
 
+class FilmOnlyError(EmptyClusterError):
+    """No fluid column stands taller than the film cut: the drop has spread into a film."""
+
+
 class DropNotOnWallError(PfsphError):
     """The drop does not touch the wall, so no contact angle exists."""
 

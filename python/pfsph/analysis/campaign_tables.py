@@ -28,7 +28,9 @@ from . import dimensionless
 #: fraction of its mass a drop must lose to the wall to leave a trailing film (the regime config's default)
 FILM_THRESHOLD = 0.02
 #: the regimes of :func:`classify`
-REGIMES = ("no trailing film", "trailing film", "not moving", "unknown")
+REGIMES = ("no trailing film", "trailing film", "not moving", "spread into a film", "unknown")
+#: the plateau reason of a run whose drop spread into a film (pfsph.analysis.sliding.SPREAD)
+SPREAD = "spread into a film"
 
 
 def read_table(path) -> list:
@@ -76,17 +78,21 @@ def re_max(row):
             return float(dimensionless.reynolds_number(rho, v, vol, mu)), "lower bound"
     if row.get("plateau_reason") == "never moves":
         return float("nan"), "not moving"
+    if row.get("plateau_reason") == SPREAD:
+        return float("nan"), SPREAD
     return float("nan"), "unknown"
 
 
 def classify(row, threshold=FILM_THRESHOLD) -> str:
     """The regime of a run (Fig. 16): ``"trailing film"`` when it lost more than ``threshold`` of its mass
     to the wall (``deposit_fraction``, net of film taken up on a prewetted wall), ``"no trailing film"``
-    when it moved and lost less, ``"not moving"`` and ``"unknown"`` (no deposit measured)."""
+    when it moved and lost less, ``"not moving"``, ``"spread into a film"`` (no drop left to follow: the whole
+    drop is film) and ``"unknown"`` (no deposit measured)."""
     if not (isinstance(threshold, (int, float)) and math.isfinite(threshold) and threshold > 0):
         raise ParameterError(f"film threshold must be a positive fraction, got {threshold!r}")
     if not moved(row):
-        return "not moving" if row.get("plateau_reason") == "never moves" else "unknown"
+        reason = row.get("plateau_reason")
+        return "not moving" if reason == "never moves" else SPREAD if reason == SPREAD else "unknown"
     deposit = deposit_of(row)[0]
     if not math.isfinite(deposit):
         return "unknown"
@@ -175,7 +181,8 @@ def velocity_ratios(rows, reference, match=("R", "s_sf", "alpha", "mu")):
         (its name), ``v``, ``v_reference`` (h per time unit, the plateau velocity, else the largest
         velocity reached), ``ratio``, and ``kind``: ``"plateau"`` when both reached a plateau,
         ``"largest"`` when either did not (a ratio of largest velocities), ``"not moving"`` when the run
-        never moved (ratio 0) and ``"reference not moving"`` when its reference did not (no ratio).
+        never moved (ratio 0), ``"reference not moving"`` when its reference did not (no ratio), and
+        ``"spread into a film"`` / ``"reference spread into a film"`` when a drop left none to follow (no ratio).
     """
     refs = {group_key(r, match): r for r in rows if reference(r)}
     out = []
@@ -197,7 +204,11 @@ def velocity_ratios(rows, reference, match=("R", "s_sf", "alpha", "mu")):
         v0, v0p = speed(ref)
         entry = dict(zip(match, group_key(row, match)), name=row.get("name"), reference=ref.get("name"), v=v,
                      v_reference=v0)
-        if not moved(ref):
+        if ref.get("plateau_reason") == SPREAD:
+            entry.update(ratio=float("nan"), kind="reference spread into a film")
+        elif row.get("plateau_reason") == SPREAD:
+            entry.update(ratio=float("nan"), kind=SPREAD)
+        elif not moved(ref):
             entry.update(ratio=float("nan"), kind="reference not moving")
         elif not moved(row):
             entry.update(ratio=0.0, kind="not moving")

@@ -16,7 +16,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from ..errors import DropNotOnWallError, EmptyClusterError, ParameterError
+from ..errors import DropNotOnWallError, EmptyClusterError, FilmOnlyError, ParameterError
 from ..params import FLUID_TYPE, WALL_TYPE
 
 #: Default selections of fluid and wall (the atom types of every pfsph scene and deck).
@@ -226,7 +226,7 @@ def select_drop(fluid, lengths, wall_level=None, cutoff=0.6, film_height=None, c
         tall = np.nan_to_num(heights, nan=-np.inf) >= film_height
         keep = tall[i, j]
         if not np.any(keep):
-            raise EmptyClusterError(
+            raise FilmOnlyError(
                 f"no fluid column reaches film_height = {film_height} h above the wall: only film is left"
             )
         idx = np.flatnonzero(mask)

@@ -67,7 +67,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from ..dumpio import _HEADER, open_dump
-from ..errors import DumpError, LogError, ParameterError
+from ..errors import DumpError, FilmOnlyError, LogError, ParameterError
 from ..params import CALIBRATED, PAPER
 from ..units import PAPER_UNITS
 from . import dimensionless
@@ -363,6 +363,11 @@ def open_run(dumps, workdir=None):
 
 # ----------------------------------------------------------------------------- the analysis
 
+#: the plateau reason of a run whose drop has spread into a film in (nearly) every frame: no fluid column
+#: stands taller than ``film_height``, so there is no drop to follow (the table's and the regime map's outcome)
+SPREAD = "spread into a film"
+
+
 class SlidingDrop(DropAnalysis):
     """Front, plateau velocity, Ca, Bo sin(alpha), Re, footprint shape and trail of a sliding drop.
 
@@ -481,14 +486,23 @@ class SlidingDrop(DropAnalysis):
     def _prepare(self):
         super()._prepare()
         prepare_track(self)
+        self._no_drop = np.zeros(self.n_frames, bool)
 
     def _single_frame(self):
         lengths = self._ts.dimensions[:3].astype(float)
         if self._frame_index == 0:
             self._lengths = lengths
         fluid = self.fluid.positions.astype(float)
-        drop = dropmod.main_drop(fluid, lengths, wall=self.wall, cutoff=self._cutoff, film_height=self._film,
-                                 cell=self._cell, surface=self._surface)
+        try:
+            drop = dropmod.main_drop(fluid, lengths, wall=self.wall, cutoff=self._cutoff, film_height=self._film,
+                                     cell=self._cell, surface=self._surface)
+        except FilmOnlyError:  # every column is film: the drop has spread, and this frame has no drop
+            self._no_drop[self._frame_index] = True
+            top = (dropmod.wall_top(self.wall.positions.astype(float)) if self._surface is None
+                   else self._surface(fluid[:, 0], fluid[:, 1]))
+            self._store({"com": np.full(3, np.nan), "n_drop": 0, "n_contact": 0, "trail_fraction": 1.0,
+                         "film_fraction": float(np.mean(fluid[:, 2] - top <= self._maxh))})
+            return
         # height above the wall: its top layer (flat), or the wall under each particle (surface map)
         above = fluid[:, 2] - (drop.wall_top if self._surface is None else self._surface(fluid[:, 0], fluid[:, 1]))
         pos, com = drop.positions, drop.com
@@ -510,12 +524,19 @@ class SlidingDrop(DropAnalysis):
             self.times = self._times.copy()
         r, t = self.results, self.times
         for k in range(2):
-            r.com[:, k] = np.unwrap(r.com[:, k], period=self._lengths[k])
+            held = np.isfinite(r.com[:, k])  # frames without a drop hold NaN, which np.unwrap would carry on
+            r.com[held, k] = np.unwrap(r.com[held, k], period=self._lengths[k])
         r.front = r.com[:, 0] + self._ahead
         r.rear = r.com[:, 0] + self._behind
         span = float(np.ptp(t)) if t.size > 1 else 0.0
         r.window = float(self._window) if self._window is not None else span / 8.0
         ok = np.isfinite(r.front)
+        if t.size >= 3 and ok.sum() < 3 and self._no_drop.any():
+            r.plateau = None
+            r.v_front = r.v_front_err = r.v_com = r.v_com_err = float("nan")
+            self._plateau_frames = np.array([], int)
+            r.summary = self.spread_summary()
+            return
         if t.size < 3 or ok.sum() < 3 or not r.window > 0:
             raise ParameterError(f"a sliding drop needs at least 3 frames with a contact line over a time span; "
                                  f"got {int(ok.sum())} of {t.size} frames over {span:g} time units")
@@ -583,6 +604,10 @@ class SlidingDrop(DropAnalysis):
         out["detect"] = self._detect
         out["film_particles"] = self._n_film
         out["surface"] = "flat (the wall's top layer)" if self._surface is None else "local (surface map)"
+        # frames in which the drop had spread into a film (no column above film_height): left out of the track
+        out["outcome"] = "drop"
+        out["frames_without_drop"] = int(self._no_drop.sum())
+        out["spread_from_time"] = float(self.times[np.argmax(self._no_drop)]) if self._no_drop.any() else None
         out.update(self.deposit())
         if not p.found:
             out.update(v=None, v_err=None, v_com=None, v_com_err=None, v_mm_s=None, v_mm_s_err=None, ca=None,
@@ -600,6 +625,38 @@ class SlidingDrop(DropAnalysis):
                    footprint=fp, shape=classify_footprint(fp["aspect"], fp["rear_ratio"]),
                    trail_fraction=float(np.mean(r.trail_fraction[idx])),
                    film_fraction=float(np.mean(r.film_fraction[idx])))
+        return out
+
+    def spread_summary(self):
+        """The numbers of a run whose drop spread into a film: :meth:`summary_dict`'s keys where they have a
+        value (the run's parameters, V, Bo, the film fractions), ``plateau`` with the reason :data:`SPREAD`,
+        and no velocity, Ca, Re or footprint."""
+        r, t = self.results, self.times
+        n_fluid = int(self.fluid.n_atoms)
+        volume = (n_fluid - self._n_film) / self.density
+        bo = dimensionless.bond_number(self.density, self.g, volume, self.sigma)
+        first = int(np.argmax(self._no_drop))
+        detail = (f"no fluid column reaches film_height = {self._film:g} h above the wall in "
+                  f"{int(self._no_drop.sum())} of {t.size} frames (the first at t = {float(t[first]):g}): the "
+                  "drop has spread into a film")
+        plateau = {"found": False, "reason": SPREAD, "detail": detail, "velocity": None, "velocity_err": None,
+                   "v_max": None}
+        out = {"alpha": self.alpha, "mu": self.mu, "g": self.g, "sigma": self.sigma, "density": self.density,
+               "n_fluid": n_fluid, "volume": volume, "bo": bo, "bo_sin_alpha": bo * math.sin(math.radians(self.alpha)),
+               "window": r.window, "frames": int(self.n_frames), "t_first": float(t[0]), "t_last": float(t[-1]),
+               "plateau": plateau, "outcome": SPREAD, "frames_without_drop": int(self._no_drop.sum()),
+               "spread_from_time": float(t[first]),
+               "thresholds": {"film_height": self._film, "contact_height": self._contact},
+               "units": "model units (h = m = 1, time of the log)",
+               "trail_fraction_start": float(r.trail_fraction[0]), "trail_fraction_last": float(r.trail_fraction[-1]),
+               "film_fraction_last": float(r.film_fraction[-1]), "detect": self._detect,
+               "film_particles": self._n_film,
+               "surface": "flat (the wall's top layer)" if self._surface is None else "local (surface map)",
+               "drop_particles_start": float(r.n_drop[0]), "drop_particles_end": 0.0, "deposit_fraction": None,
+               "travel": None, "deposit_thickness": None}
+        out.update({k: None for k in ("v", "v_err", "v_com", "v_com_err", "v_mm_s", "v_mm_s_err", "ca", "ca_err",
+                                      "re", "re_err", "shape", "shape_last", "footprint", "footprint_last",
+                                      "trail_fraction", "film_fraction")})
         return out
 
     def deposit(self, frames=5):
