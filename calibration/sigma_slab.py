@@ -21,7 +21,10 @@ from pfsph.params import VDW_SCALE
 PATHS = CampaignPaths.beside(__file__)
 
 TABLE = ResultsTable(PATHS.results / "sigma_slab.csv")
-# name: (cohesion, s_ff, steps)
+#: the deck's setup (inputs/surface_tension_slab.lmp defaults): slab width and thickness, vacuum (fcc cells),
+#: seed of the start's velocity noise
+SETUP = {"cells": 11, "vacuum": 8, "seed": 4928}
+# name: (cohesion, s_ff, steps[, setup changes])
 CASES = {
     "slab-shared-s0.05": ("shared", 0.05, 4000),
     "slab-each-s0.05": ("each", 0.05, 4000),
@@ -29,14 +32,29 @@ CASES = {
     "slab-shared-s0.095": ("shared", 0.095, 4000),
     "slab-shared-s0.07": ("shared", 0.07, 4000),
     "slab-shared-s0.078": ("shared", 0.078, 4000),
+    # the method's uncertainty at the calibrated s_ff: how sigma moves with the setup (size, start,
+    # equilibration, the vacuum between periodic images), one change at a time (docs/calibration.md 3.6)
+    "slab-shared-s0.078-cells8": ("shared", 0.078, 4000, {"cells": 8}),
+    "slab-shared-s0.078-cells14": ("shared", 0.078, 4000, {"cells": 14}),
+    "slab-shared-s0.078-seed1": ("shared", 0.078, 4000, {"seed": 1}),
+    "slab-shared-s0.078-seed2": ("shared", 0.078, 4000, {"seed": 2}),
+    "slab-shared-s0.078-steps8000": ("shared", 0.078, 8000),
+    "slab-shared-s0.078-steps16000": ("shared", 0.078, 16000),
+    "slab-shared-s0.078-vacuum12": ("shared", 0.078, 4000, {"vacuum": 12}),
 }
+
+
+def case(name: str) -> tuple:
+    """(cohesion, s_ff, steps, setup) of the case ``name``, the setup with the deck's defaults filled in."""
+    cohesion, s, steps, *changes = CASES[name]
+    return cohesion, s, steps, {**SETUP, **(changes[0] if changes else {})}
 
 
 def run_case(name: str) -> None:
     from pfsph.dumpio import read_log
     from pfsph.run import run_deck
 
-    cohesion, s, steps = CASES[name]
+    cohesion, s, steps, setup = case(name)
     work = PATHS.runs / TABLE.name / name
     work.mkdir(parents=True, exist_ok=True)
     deck = work / "surface_tension_slab.lmp"
@@ -44,7 +62,8 @@ def run_case(name: str) -> None:
     row = {"name": name, "cohesion": cohesion, "s_ff": s, "steps": steps, "cores": cores()}
     with Timer() as t:
         try:
-            run_deck(deck, work, variables={"s": s, "cohesion": cohesion, "steps": steps, "scale": VDW_SCALE})
+            run_deck(deck, work, variables={"s": s, "cohesion": cohesion, "steps": steps, "scale": VDW_SCALE,
+                                            **setup})
             row["status"] = "ok"
         except Exception as exc:
             row["status"] = f"failed: {exc}"
@@ -57,6 +76,7 @@ def run_case(name: str) -> None:
                    sigma_sem=float(np.std(sig) / np.sqrt(max(len(sig) - 1, 1))),
                    pxx=float(np.mean(th["Pxx"][half:])), pyy=float(np.mean(th["Pyy"][half:])),
                    pzz=float(np.mean(th["Pzz"][half:])), lz=float(th["Lz"][0]), frames=int(len(sig)))
+    row.update(setup)
     TABLE.append(row)
     print(name, {k: row.get(k) for k in ("sigma", "sigma_std", "wall_s", "status")}, flush=True)
 

@@ -33,7 +33,7 @@ from pfsph.analysis.campaign_tables import (gamma_fits, number, read_table, regi
 
 MARKERS = {"calibrated": "o", "paper": "s"}
 REGIME_COLORS = {"no trailing film": "tab:blue", "trailing film": "tab:red", "not moving": "0.5",
-                 "spread into a film": "tab:purple", "unknown": "0.7"}
+                 "spread into a film": "tab:brown", "unknown": "0.7"}
 #: the paper's numbers of section 6 at zeta = 0.75 (velocity decrease against the smooth wall)
 PAPER_ROUGH = {(110.0, 90.0): (0.63, 0.67), (110.0, 45.0): (0.63, 0.67), (80.0, 90.0): (0.63, 0.67),
                (80.0, 45.0): (0.63, 0.67), (60.0, 90.0): (0.20, 0.20), (60.0, 45.0): (0.02, 0.02)}
