@@ -247,7 +247,7 @@ prewetted:                       # section 5: the drop slides over a film of thi
       lz: 16
       wall_thickness: 1
       gap: 0.5
-      analysis: {film_height: 0.6}
+      analysis: {film_height: 0.6, gamma_min_radius: 4.31}   # gamma on R > 4.31 h only, as the paper (Fig. 14)
       ranks: 1
       mem_mb: 4000
       runtime: 720

@@ -393,6 +393,13 @@ def test_velocity_ratios_gamma_and_boundaries():
     assert fit["gamma"] == pytest.approx(0.05) and fit["delta_theta"] == pytest.approx(0.01) and fit["n"] == 3
     (short,) = ct.gamma_fits(line[:2], keys=("s_sf",))
     assert "gamma" not in short and "at least 3 drops" in short["reason"]
+    # the paper's cut, R > 4.31 h: stuck small drops that would pull the line down are left out
+    big = [_row(name=f"b{k}", R=5, bo_sin_alpha=b, ca=0.05 * b - 0.01) for k, b in enumerate((0.3, 0.5, 0.7))]
+    stuck = [_row(name=f"s{k}", R=2, bo_sin_alpha=b, ca=0.001) for k, b in enumerate((0.6, 0.65))]
+    (cut,) = ct.gamma_fits(big + stuck, keys=("s_sf",), min_radius=4.31)
+    assert cut["n"] == 3 and cut["gamma"] == pytest.approx(0.05)
+    (uncut,) = ct.gamma_fits(big + stuck, keys=("s_sf",))
+    assert uncut["n"] == 5 and uncut["gamma"] < 0.05 * 0.8
     table = [{"params": "calibrated", "surface": "dry", "s_sf": "0.035", "re_max": re_, "regime": reg, "name": n}
              for n, re_, reg in (("a", 10, "no trailing film"), ("b", 40, "trailing film"), ("c", 90, "trailing film"))]
     (b,) = ct.regime_boundaries(table)

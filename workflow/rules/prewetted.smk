@@ -22,6 +22,9 @@ rule figure_prewetted:
         "runs/prewetted/{size}/figure.log",
     params:
         dry=lambda w, input: f"--dry {input.dry}" if input.dry else "",
+        # the paper fits gamma on R > 4.31 h only: smaller drops are stuck below the critical Bond number
+        radius=lambda w: (f"--min-radius {r}" if (r := (wf.wall_size_config(config, 'prewetted', w.size)
+                                                       .get("analysis") or {}).get("gamma_min_radius")) else ""),
     threads: 1
     resources:
         mem_mb=1000,
@@ -29,7 +32,7 @@ rule figure_prewetted:
     localrule: True
     shell:
         "{PY} {SCRIPTS}/films_figures.py prewetted {input.csv} {output.ca} {output.gamma} {output.summary} "
-        "{params.dry} > {log} 2>&1"
+        "{params.dry} {params.radius} > {log} 2>&1"
 
 
 rule prewetted:

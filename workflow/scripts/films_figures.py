@@ -58,12 +58,14 @@ def _fig_note(fig, text):
 
 # ----------------------------------------------------------------------------- section 5
 
-def prewetted(table, ca_png, gamma_png, summary_json, dry=None):
+def prewetted(table, ca_png, gamma_png, summary_json, dry=None, min_radius=None):
+    """``min_radius``: fit gamma on larger drops only (the paper: R > 4.31 h, the smaller ones being stuck below
+    the critical Bond number); None fits every drop that reached a plateau."""
     rows = read_table(table)
     dry_rows = read_table(dry) if dry else []
     keys = ("params", "entry", "s_sf", "theta0", "mu", "prewet")
-    fits = gamma_fits(rows, keys)
-    dry_fits = gamma_fits(dry_rows, ("theta0", "s_sf", "mu")) if dry_rows else []
+    fits = gamma_fits(rows, keys, min_radius=min_radius)
+    dry_fits = gamma_fits(dry_rows, ("theta0", "s_sf", "mu"), min_radius=min_radius) if dry_rows else []
     ratios = velocity_ratios(rows, lambda r: surface_of(r) == "dry", match=("params", "R", "s_sf", "alpha", "mu"))
 
     fig, ax = plt.subplots(figsize=(6.5, 4.6))
@@ -142,7 +144,8 @@ def prewetted(table, ca_png, gamma_png, summary_json, dry=None):
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(gamma_png, dpi=120)
     plt.close(fig)
-    Path(summary_json).write_text(json.dumps({"table": str(table), "dry_table": dry, "gamma": fits,
+    Path(summary_json).write_text(json.dumps({"table": str(table), "dry_table": dry, "gamma_min_radius": min_radius,
+                                              "gamma": fits,
                                               "dry_gamma": dry_fits, "velocity_ratios": ratios}, indent=2,
                                              default=str) + "\n", encoding="utf-8")
     return shown, len(rows)
@@ -271,12 +274,17 @@ def main(argv=None):
         i = rest.index("--dry")
         dry = rest[i + 1]
         rest = rest[:i] + rest[i + 2:]
+    min_radius = None
+    if "--min-radius" in rest:
+        i = rest.index("--min-radius")
+        min_radius = float(rest[i + 1])
+        rest = rest[:i] + rest[i + 2:]
     if "--walls" in rest:
         i = rest.index("--walls")
         walls = json.loads(rest[i + 1])
         rest = rest[:i] + rest[i + 2:]
     if kind == "prewetted":
-        shown, total = prewetted(*rest, dry=dry)
+        shown, total = prewetted(*rest, dry=dry, min_radius=min_radius)
     elif kind == "rough":
         shown, total = rough(*rest, walls=walls)
     elif kind == "regime":
