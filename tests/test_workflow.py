@@ -283,6 +283,12 @@ def test_killed_campaign_resumes_without_repeating_runs(tmp_path, smoke_local, s
     for d in with_restart:
         record = json.loads((d / "run.json").read_text())
         assert record["resumed_from_step"], f"{d.name} started again from scratch: {record}"
+        # its cost counts the killed attempt too: the steps and the time it ran before it was killed
+        (killed, *_) = record["earlier_attempts"]
+        assert killed["attempt"] == 1 and killed["steps_run"] > 0 and killed["wall_s"] > 0, record
+        assert record["wall_s"] == pytest.approx(record["wall_s_last_attempt"] + sum(
+            c["wall_s"] for c in record["earlier_attempts"]), abs=2e-3)
+        assert record["steps_run"] > record["steps"] - record["resumed_from_step"]
 
     # the same tables as the uninterrupted campaign; a run resumed from a restart file is not bitwise
     # the same (the neighbour lists are rebuilt), so its measurements agree to a tolerance
@@ -336,3 +342,32 @@ def test_slurm_profile_runs_the_smoke_campaign(tmp_path, local_slurm, smoke_loca
     for campaign in wf.CAMPAIGNS:
         same_tables(read_table(Path(reference) / CONFIG["results"] / f"{campaign}_smoke.csv"),
                     read_table(tmp_path / CONFIG["results"] / f"{campaign}_smoke.csv"), 1e-9)
+
+
+def test_cost_of_a_run_counts_its_killed_attempts(tmp_path):
+    """run_deck.earlier_attempts: a killed attempt's time (its start to its log's last line) and steps; one
+    from scratch that a later attempt overwrote is read from the log the later attempt set aside."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("run_deck", Path(__file__).parents[1] / "workflow" / "scripts"
+                                                  / "run_deck.py")
+    run_deck = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(run_deck)
+
+    def thermo(first, last):
+        rows = "\n".join(f"{s:8d}   {s * 0.05:.3f}" for s in range(first, last + 1, 100))
+        return f"   Step          Time\n{rows}\n"
+
+    start = time.time() - 100.0
+    entries = [{"attempt": 1, "start": start, "log": "log.lammps"},
+               {"attempt": 2, "start": start + 40.0, "log": "log.lammps"},
+               {"attempt": 3, "start": start + 80.0, "log": "log.from800.lammps"}]
+    (tmp_path / "attempts.jsonl").write_text("".join(json.dumps(e) + "\n" for e in entries))
+    (tmp_path / "killed.1.log.lammps").write_text(thermo(0, 300))
+    (tmp_path / "log.lammps").write_text(thermo(0, 900))
+    os.utime(tmp_path / "killed.1.log.lammps", (start + 30.0, start + 30.0))
+    os.utime(tmp_path / "log.lammps", (start + 75.0, start + 75.0))
+    before = run_deck.earlier_attempts(tmp_path, 3)
+    assert [(c["attempt"], c["steps_run"]) for c in before] == [(1, 300), (2, 900)]
+    assert [c["wall_s"] for c in before] == [pytest.approx(30.0, abs=0.01), pytest.approx(35.0, abs=0.01)]
+    assert run_deck.earlier_attempts(tmp_path, 1) == []

@@ -16,6 +16,8 @@ What it adds to ``lmp -in DECK -var ...`` (which stays the way to run one experi
   line by line so that a killed run keeps every thermo line it printed.
 * **Cost.** ``--json`` is written last, atomically, and only after LAMMPS finished: particles, steps,
   wall time, cores and the physical parameters (``--meta``).  Its presence means the run is complete.
+  ``wall_s`` and ``steps_run`` add up every attempt of the run (a killed attempt: from its start to the
+  last line of its log), the last one alone is ``wall_s_last_attempt``.
 * **Signals.** SIGTERM/SIGINT stop LAMMPS too (it would otherwise run on as an orphan), exit status 143/130.
 """
 
@@ -137,6 +139,35 @@ def run_lammps(args, deck, workdir, variables, restart, attempt):
     return proc.returncode, first, last, errors, time.perf_counter() - t0, log_name
 
 
+def earlier_attempts(workdir: Path, attempt: int) -> list:
+    """The cost of the attempts before ``attempt`` (killed, or resumed from): per attempt its ``wall_s``, from
+    its start (attempts.jsonl) to the last line of its log (flushed line by line, so that is about when it
+    stopped), and ``steps_run``, between its first and last thermo steps; None where its log is gone."""
+    path = workdir / "attempts.jsonl"
+    out = []
+    if not path.is_file():
+        return out
+    for line in path.read_text(encoding="utf-8").splitlines():
+        try:
+            entry = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if not isinstance(entry, dict) or entry.get("attempt", attempt) >= attempt:
+            continue
+        # its log: kept as killed.<attempt>.<log> where a later attempt started from scratch (same name)
+        log = next((p for p in (workdir / f"killed.{entry.get('attempt')}.{entry.get('log')}",
+                                workdir / str(entry.get("log")), workdir / f"failed.{entry.get('log')}")
+                    if p.is_file()), None)
+        cost = {"attempt": entry.get("attempt"), "log": entry.get("log"), "wall_s": None, "steps_run": None}
+        if log is not None:
+            if isinstance(entry.get("start"), (int, float)):
+                cost["wall_s"] = round(max(0.0, log.stat().st_mtime - entry["start"]), 3)
+            steps = [int(m.group(1)) for m in map(STEP_RE.match, log.read_text(errors="replace").splitlines()) if m]
+            cost["steps_run"] = max(steps) - min(steps) if steps else 0
+        out.append(cost)
+    return out
+
+
 def count_atoms(data: Path):
     """Particles of a scene: the JSON beside the data file (fluid/wall), else the data file's header."""
     meta = data.with_suffix(".json")
@@ -182,6 +213,11 @@ def main(argv=None):
     # newest restart first; one that LAMMPS cannot even start from (cut short by the kill) is skipped
     candidates = restarts(workdir, args.restart_glob) + [None]
     for restart in candidates:
+        if restart is None and (workdir / args.log_name).is_file():
+            # an earlier attempt from scratch, killed: keep its log (its cost) before this one overwrites it
+            owners = [c["attempt"] for c in earlier_attempts(workdir, attempt) if c["log"] == args.log_name]
+            if owners:
+                os.replace(workdir / args.log_name, workdir / f"killed.{max(owners)}.{args.log_name}")
         returncode, first, last, errors, wall, log_name = run_lammps(args, deck, workdir, variables, restart, attempt)
         if returncode == 0 or restart is None or first is not None:
             break
@@ -192,6 +228,10 @@ def main(argv=None):
     if returncode != 0:
         sys.exit(f"error: LAMMPS failed (exit {returncode}): {errors[0] if errors else 'see the log above'}")
 
+    # the attempts before this one cost core time too: wall_s and steps_run are the run's, over all attempts
+    before = earlier_attempts(workdir, attempt)
+    wall_before = sum(c["wall_s"] or 0.0 for c in before)
+    steps_before = sum(c["steps_run"] or 0 for c in before)
     log_text = (workdir / log_name).read_text(errors="replace") if (workdir / log_name).is_file() else ""
     m = WALL_RE.search(log_text)
     counts = count_atoms(args.data) if args.data else {}
@@ -201,11 +241,13 @@ def main(argv=None):
         "fluid_particles": counts.get("fluid"),
         "wall_particles": counts.get("wall"),
         "steps": last,
-        "steps_run": (last - first) if last is not None else None,
+        "steps_run": (last - first + steps_before) if last is not None else None,
         "resumed_from_step": first if restart else None,
         "log": log_name,
         "attempts": attempt,
-        "wall_s": round(wall, 3),
+        "wall_s": round(wall + wall_before, 3),
+        "wall_s_last_attempt": round(wall, 3),
+        "earlier_attempts": before,
         "lammps_wall_s": 3600 * int(m.group(1)) + 60 * int(m.group(2)) + int(m.group(3)) if m else None,
         "cores": args.ranks,
         "deck": deck.name,

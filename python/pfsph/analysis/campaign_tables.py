@@ -90,9 +90,11 @@ def classify(row, threshold=FILM_THRESHOLD) -> str:
     drop is film) and ``"unknown"`` (no deposit measured)."""
     if not (isinstance(threshold, (int, float)) and math.isfinite(threshold) and threshold > 0):
         raise ParameterError(f"film threshold must be a positive fraction, got {threshold!r}")
+    reason = row.get("plateau_reason")
+    if reason == SPREAD or (number(row, "drop_particles_end") == 0 and number(row, "frames_without_drop") > 0):
+        return SPREAD  # no drop at the end: it did not leave a film behind, it became one
     if not moved(row):
-        reason = row.get("plateau_reason")
-        return "not moving" if reason == "never moves" else SPREAD if reason == SPREAD else "unknown"
+        return "not moving" if reason == "never moves" else "unknown"
     deposit = deposit_of(row)[0]
     if not math.isfinite(deposit):
         return "unknown"
