@@ -310,6 +310,9 @@ def test_a_drop_spread_into_a_film_is_an_outcome_not_an_error(tmp_path):
     # a drop that moved and then spread: no drop at the end, so not a trailing film but a film
     gone = _row(plateau_reason="peak too short", deposit_fraction=1.0, drop_particles_end=0, frames_without_drop=50)
     assert ct.classify(gone) == sliding.SPREAD and ct.classify(_row(deposit_fraction=1.0)) == "trailing film"
+    wet = _row(name="wet", prewet=0.3, v=0.05)
+    (pair,) = ct.velocity_ratios([wet, dict(gone, name="dry")], lambda r: ct.surface_of(r) == "dry")
+    assert pair["kind"] == "reference spread into a film" and math.isnan(pair["ratio"])
     _shedding_drop(tmp_path / "drop.dump", shed=False)
     drop = sliding.SlidingDrop(dumpio.open_dump(tmp_path / "drop.dump"), alpha=90, mu=0.1,
                                times=np.arange(12) * 10.0, window=30.0).run().results.summary

@@ -60,6 +60,13 @@ def moved(row) -> bool:
     return row.get("plateau_reason") in ("plateau", "still accelerating", "peak too short")
 
 
+def spread(row) -> bool:
+    """Whether the run's drop became a film: none in any frame (the plateau reason :data:`SPREAD`), or none left
+    at the end of a run in which it was followed for a while."""
+    return row.get("plateau_reason") == SPREAD or (number(row, "drop_particles_end") == 0
+                                                   and number(row, "frames_without_drop") > 0)
+
+
 def re_max(row):
     """The largest Reynolds number of a run (eq. 33) and how it is known.
 
@@ -91,7 +98,7 @@ def classify(row, threshold=FILM_THRESHOLD) -> str:
     if not (isinstance(threshold, (int, float)) and math.isfinite(threshold) and threshold > 0):
         raise ParameterError(f"film threshold must be a positive fraction, got {threshold!r}")
     reason = row.get("plateau_reason")
-    if reason == SPREAD or (number(row, "drop_particles_end") == 0 and number(row, "frames_without_drop") > 0):
+    if spread(row):
         return SPREAD  # no drop at the end: it did not leave a film behind, it became one
     if not moved(row):
         return "not moving" if reason == "never moves" else "unknown"
@@ -206,9 +213,9 @@ def velocity_ratios(rows, reference, match=("R", "s_sf", "alpha", "mu")):
         v0, v0p = speed(ref)
         entry = dict(zip(match, group_key(row, match)), name=row.get("name"), reference=ref.get("name"), v=v,
                      v_reference=v0)
-        if ref.get("plateau_reason") == SPREAD:
+        if spread(ref):
             entry.update(ratio=float("nan"), kind="reference spread into a film")
-        elif row.get("plateau_reason") == SPREAD:
+        elif spread(row):
             entry.update(ratio=float("nan"), kind=SPREAD)
         elif not moved(ref):
             entry.update(ratio=float("nan"), kind="reference not moving")
