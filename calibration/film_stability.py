@@ -16,7 +16,8 @@ The grid: s_sf in {0.01, 0.035, 0.06} (the calibrated 110, 80 and 60 deg,
 :data:`pfsph.params.S_SF_FOR_PAPER_THETA`) and {0.08, 0.10} beyond the last calibrated angle, where
 the constant-density wall lets fluid into its top layer (docs/calibration.md section 4.4: the
 ``leak_*`` columns), times T in {0.3, 0.4, 0.5} h (the paper's 0.3-0.5 h; 0.3 h is also the value
-``results/films/trailing_films.csv`` recommends; run in the order 0.3, 0.5, 0.4).  ``paper`` is the
+``results/films/trailing_films.csv`` recommends; run in the order 0.3, 0.5, 0.4), and at the laptop size the
+boundary points again with seed 8 (``SIZES["laptop"]["repeat"]``).  ``paper`` is the
 paper's statement for the angle: broken for theta0 >= 60 deg; the paper's stable 25-40 deg have no
 calibrated s_sf.
 
@@ -56,7 +57,10 @@ SIZES = {
               "vars": {"relax": 400, "damp": 1.0, "steps": 800, "tmax": 0, "every": 50, "restart_every": 400}},
     "laptop": {"box": 12.0, "lz": 8.0, "s_sf": (0.01, 0.035, 0.06, 0.08, 0.10), "thickness": (0.3, 0.5, 0.4),
                "vars": {"relax": 400, "damp": 1.0, "steps": 60000, "tmax": 400, "every": 200,
-                        "restart_every": 2000}},
+                        "restart_every": 2000},
+               # the map's boundary again with another seed (film lattice and velocity noise): how the
+               # verdicts and breakup times move with the start
+               "repeat": {"seed": 8, "s_sf": (0.01, 0.035, 0.06), "thickness": (0.4, 0.5)}},
 }
 #: the paper's angle of each calibrated s_sf (the inverse of pfsph.params.S_SF_FOR_PAPER_THETA)
 THETA_OF = {s: theta for theta, s in params.S_SF_FOR_PAPER_THETA.items()}
@@ -76,8 +80,14 @@ def points(size: str) -> list:
     if size not in SIZES:
         raise UsageError(f"unknown size {size!r}: choose one of {', '.join(SIZES)}")
     spec = SIZES[size]
-    return [{"name": f"ssf{s:g}_T{t:g}", "s_sf": s, "thickness": t, "theta0": THETA_OF.get(s, ""),
-             "paper": paper_verdict(s)} for t in spec["thickness"] for s in spec["s_sf"]]
+    out = [{"name": f"ssf{s:g}_T{t:g}", "s_sf": s, "thickness": t, "theta0": THETA_OF.get(s, ""),
+            "paper": paper_verdict(s), "seed": SEED} for t in spec["thickness"] for s in spec["s_sf"]]
+    rep = spec.get("repeat")
+    if rep:
+        out += [{"name": f"ssf{s:g}_T{t:g}_seed{rep['seed']}", "s_sf": s, "thickness": t,
+                 "theta0": THETA_OF.get(s, ""), "paper": paper_verdict(s), "seed": rep["seed"]}
+                for t in rep["thickness"] for s in rep["s_sf"]]
+    return out
 
 
 def make_scene(work: Path, box: float, lz: float, thickness: float, seed: int = SEED) -> Path:
@@ -169,13 +179,13 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, f
     if not finished and (not restarts or not data.is_file()):  # a fresh start
         if work.is_dir():
             shutil.rmtree(work)
-        data = make_scene(work, spec["box"], spec["lz"], p["thickness"])
+        data = make_scene(work, spec["box"], spec["lz"], p["thickness"], seed=p.get("seed", SEED))
         restarts = []
     deck = work / DECK  # a snapshot: LAMMPS re-reads the deck at every jump
     if not deck.is_file():
         shutil.copyfile(PATHS.inputs / DECK, deck)
-    variables = {**spec["vars"], "data": data.name, "s_sf": p["s_sf"], "mu": MU, "g": G, "seed": SEED + 1,
-                 "prefix": "film"}
+    variables = {**spec["vars"], "data": data.name, "s_sf": p["s_sf"], "mu": MU, "g": G,
+                 "seed": p.get("seed", SEED) + 1, "prefix": "film"}
     resumed = None
     log_name = "log.lammps"
     if restarts and not finished:
@@ -203,7 +213,7 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, f
     if done:  # fix halt ends a run between two thermo lines
         step, time_end = int(done[-1][0]), float(done[-1][1])
     row = {"name": p["name"], "size": size, "s_sf": p["s_sf"], "theta0": p["theta0"], "thickness": p["thickness"],
-           "mu": MU, "g": G, "box": spec["box"], "wall_thickness": WALL_THICKNESS, "seed": SEED,
+           "mu": MU, "g": G, "box": spec["box"], "wall_thickness": WALL_THICKNESS, "seed": p.get("seed", SEED),
            **{k: spec["vars"][k] for k in ("relax", "damp", "tmax")}, "steps_max": spec["vars"]["steps"],
            "particles": data_atom_count(data), "steps_run": step, "time_end": time_end,
            "leak_warnings": len(re.findall(r"^WARNING: Fix pfsph/check", text, flags=re.M)),
