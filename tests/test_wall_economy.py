@@ -21,7 +21,16 @@ notice:
 * (c) 2 MPI ranks with the economy give the 1-rank trajectory to 1e-10 (the box splits in x
   through the drop: fluid atoms on one rank activate wall atoms on the other, starting from a data
   file, when there are no ghost atoms yet);
-* (d) every input error of the fix stops the run with its message.
+* (d) every input error of the fix stops the run with its message;
+* (e) the wall store (``store yes``, ``-var wallstore yes``): wall atoms far from the fluid leave
+  LAMMPS's atom arrays and come back before the fluid reaches them.  The same 500 steps agree with
+  the run without the economy to 1e-10 for both walls, while atoms really go into the store and
+  come back during the run (the deck's WALL ECONOMY line); 2 MPI ranks give the 1-rank trajectory;
+  a restart file written mid-run holds every wall atom and a run resumed from it gives the
+  uninterrupted run's positions; write_data after a run holds every atom; the store's input
+  errors.  Negative controls: a wall that keeps only the atoms within reach of the drop at the
+  start (what a store that never gave atoms back would leave) fails the trajectory comparison by
+  far, and a restart file read without the stored atoms would fail the ID check.
 
 Full-precision positions come from the deck's restart file at the last step (the deck's dump has
 8 digits), written out by a two-line reader deck.
@@ -55,6 +64,8 @@ ECONOMY_RE = re.compile(r"^WALL ECONOMY: (\d+) of (\d+) wall atoms active at the
                         r"(\d+) rebuilds, (\d+) wall atoms joined and (\d+) left", re.M)
 SETUP_RE = re.compile(r"^fix pfsph/wall/active: wall density (\w+), reach (\S+): (\d+) of (\d+) wall atoms",
                       re.M)
+STORE_RE = re.compile(r"; (\d+) went into the wall store and (\d+) came back \((\d+) as the fluid neared "
+                      r"them\), at most (\d+) stored at once", re.M)
 DONE_RE = re.compile(r"^SLIDING DONE at step (\d+) .*x_cm = (\S+) h", re.M)
 
 READ_RESTART = """read_restart ${f}
@@ -70,15 +81,22 @@ def slide_data(tmp_path_factory):
     return path
 
 
-def run_slide(folder, data, economy, params="calibrated", nprocs=1):
+def run_slide(folder, data, economy, params="calibrated", nprocs=1, wallstore="no", **more):
     """The deck for 500 steps; returns (log text, fluid-and-wall frame of the last step)."""
-    variables = {**SLIDE, "data": data, "economy": economy, "params": include_path(params)}
+    variables = {**SLIDE, "data": data, "economy": economy, "wallstore": wallstore,
+                 "params": include_path(params), **more}
     run = run_lammps(DECK.read_text(), folder, nprocs=nprocs, vars=variables, name="slide.lmp",
                      timeout=300)
-    restart = folder / f"slide.{STEPS}.restart"
-    assert restart.is_file(), f"no restart file at step {STEPS}"
-    run_lammps(READ_RESTART, folder, vars={"f": restart.name, "out": "last.txt"}, name="read.lmp")
-    return run.log, read_dump(folder / "last.txt")
+    return run.log, read_restart(folder, f"slide.{STEPS}.restart")
+
+
+def read_restart(folder, name):
+    """Every atom of a restart file, at full precision."""
+    restart = folder / name
+    assert restart.is_file(), f"no restart file {name}"
+    out = f"{restart.stem}.txt"
+    run_lammps(READ_RESTART, folder, vars={"f": restart.name, "out": out}, name="read.lmp")
+    return read_dump(folder / out)
 
 
 def compare_fluid(a, b):
@@ -97,15 +115,17 @@ def compare_fluid(a, b):
 
 @pytest.fixture(scope="module", params=["calibrated", "paper"])
 def slide_pair(request, slide_data, tmp_path_factory):
-    """The same 500 steps with and without the economy, for one model set."""
+    """The same 500 steps with and without the economy, and with the economy and the wall store,
+    for one model set."""
     base = tmp_path_factory.mktemp(f"slide-{request.param}")
     yes = run_slide(base / "yes", slide_data, "yes", request.param)
     no = run_slide(base / "no", slide_data, "no", request.param)
-    return request.param, yes, no
+    store = run_slide(base / "store", slide_data, "yes", request.param, wallstore="yes")
+    return request.param, yes, no, store
 
 
 def test_trajectories_agree_with_and_without_the_economy(slide_pair):
-    params, (log_yes, last_yes), (log_no, last_no) = slide_pair
+    params, (log_yes, last_yes), (log_no, last_no), _ = slide_pair
     pos, vel = compare_fluid(last_yes, last_no)
     assert pos < TOL_TRAJECTORY and vel < TOL_TRAJECTORY, (params, pos, vel)
     # the two runs also passed the same simulated time (the time step adapts to the fluid)
@@ -113,10 +133,11 @@ def test_trajectories_agree_with_and_without_the_economy(slide_pair):
     t_no = float(re.search(r"SLIDING DONE at step \d+ time (\S+):", log_no).group(1))
     assert t_yes == pytest.approx(t_no, rel=TOL_TRAJECTORY)
     assert ECONOMY_RE.search(log_no) is None  # economy = no really ran without it
+    assert STORE_RE.search(log_yes).groups() == ("0", "0", "0", "0")  # wallstore = no: nothing stored
 
 
 def test_the_drop_moves_lists_are_rebuilt_and_wall_atoms_switch(slide_pair):
-    params, (log_yes, last_yes), _ = slide_pair
+    params, (log_yes, last_yes), _, _ = slide_pair
     setup = SETUP_RE.search(log_yes)
     end = ECONOMY_RE.search(log_yes)
     assert setup and end, "the deck printed no wall economy lines"
@@ -338,6 +359,189 @@ def test_deck_refuses_an_unknown_economy(tmp_path, slide_data):
     assert run.returncode != 0 and "ERROR: economy must be yes or no, not maybe" in run.output
 
 
+# ----------------------------------------------------------------------------- (e) the wall store
+
+def wall_ids(frame):
+    return np.sort(frame["id"][frame["type"] == 2])
+
+
+def data_ids(path, atom_type):
+    """IDs of the atoms of one type in a data file (Atoms section)."""
+    lines = path.read_text().splitlines()
+    start = next(k for k, ln in enumerate(lines) if ln.startswith("Atoms"))
+    ids = []
+    for ln in lines[start + 2:]:
+        words = ln.split()
+        if not words:
+            break
+        if int(words[1]) == atom_type:
+            ids.append(int(words[0]))
+    return np.sort(np.array(ids))
+
+
+def trim_wall(data, out, radius):
+    """The data file without the wall atoms farther than `radius` (in x, y) from the box centre,
+    where the drop sits: the wall a store would leave if it never gave atoms back."""
+    lines = data.read_text().splitlines()
+    start = next(k for k, ln in enumerate(lines) if ln.startswith("Atoms"))
+    kept, k = [], start + 2
+    while k < len(lines) and lines[k].split():
+        w = lines[k].split()
+        far = np.hypot(float(w[2]) - BOX[0] / 2, float(w[3]) - BOX[1] / 2) > radius
+        if not (int(w[1]) == 2 and far):
+            kept.append(lines[k])
+        k += 1
+    head = [re.sub(r"^\d+ atoms$", f"{len(kept)} atoms", ln) for ln in lines[:start + 2]]
+    out.write_text("\n".join(head + kept + lines[k:]) + "\n")
+    return out
+
+
+def test_trajectories_agree_with_the_wall_store(slide_pair, slide_data, tmp_path):
+    params, _, (log_no, last_no), (log_st, last_st) = slide_pair
+    pos, vel = compare_fluid(last_st, last_no)
+    assert pos < TOL_TRAJECTORY and vel < TOL_TRAJECTORY, (params, pos, vel)
+    t_st = float(re.search(r"SLIDING DONE at step \d+ time (\S+):", log_st).group(1))
+    t_no = float(re.search(r"SLIDING DONE at step \d+ time (\S+):", log_no).group(1))
+    assert t_st == pytest.approx(t_no, rel=TOL_TRAJECTORY)
+    # atoms went into the store and came back during the run, not only at the ends of the runs
+    nwall = int(ECONOMY_RE.search(log_st).group(2))
+    stored, back, neared, peak = (int(g) for g in STORE_RE.search(log_st).groups())
+    assert stored > 0 and back == stored and neared > 0, (stored, back, neared)
+    assert 0.3 * nwall < peak < nwall
+    # LAMMPS held fewer atoms during the run; the restart file of the last step holds them all
+    atoms = [int(row.split()[3]) for row in re.findall(r"^\s+\d+\s+\S+\s+\S+\s+\d+\s+.*$", log_st, re.M)]
+    assert min(atoms) < len(last_no["id"])
+    assert np.array_equal(wall_ids(last_st), wall_ids(last_no))
+    # negative control: without the wall atoms the drop reaches only during the run (those
+    # farther than 2 h from its axis at the start) the same comparison fails by far
+    trimmed = trim_wall(slide_data, tmp_path / "trimmed.data", 2.0)
+    _, last_cut = run_slide(tmp_path / "cut", trimmed, "no", params)
+    a, b = (last_cut["type"] == 1), (last_no["type"] == 1)
+    assert np.array_equal(last_cut["id"][a], last_no["id"][b])
+    pos = max(np.abs(last_cut[k][a] - last_no[k][b]).max() for k in "xyz") / max(np.abs(last_no[k][b]).max() for k in "xyz")
+    assert pos > 1e-6, pos
+
+
+def test_two_ranks_with_the_wall_store_equal_one(slide_pair, slide_data, tmp_path):
+    params, _, _, (log1, one) = slide_pair
+    log2, two = run_slide(tmp_path / "two", slide_data, "yes", params, nprocs=2, wallstore="yes")
+    assert re.search(r"2 by 1 by 1 MPI processor grid", log2)
+    pos, vel = compare_fluid(two, one)
+    assert pos < TOL_TRAJECTORY and vel < TOL_TRAJECTORY, (pos, vel)
+    assert int(STORE_RE.search(log2).group(3)) > 0
+    assert np.array_equal(wall_ids(two), wall_ids(one))
+
+
+def test_a_run_resumed_with_the_wall_store_follows_the_uninterrupted_one(tmp_path, slide_data):
+    """Restart files every 250 steps: the one of step 250 holds every wall atom, and the run
+    resumed from it ends where the uninterrupted run ends (both with the store)."""
+    # inviscid: with viscosity a restart is no exact continuation even without the store (the setup
+    # of a run uses full-step velocities, tests/test_restart_adapt.py)
+    log_a, last_a = run_slide(tmp_path, slide_data, "yes", wallstore="yes", restart_every=250, mu=0.0)
+    mid = read_restart(tmp_path, "slide.250.restart")
+    assert np.array_equal(wall_ids(mid), data_ids(slide_data, 2))
+    # at step 200 (thermo) LAMMPS held only part of the wall: a file of the held atoms would fail
+    held = re.search(r"^\s+200\s+\S+\s+\S+\s+(\d+)\s", log_a, re.M)
+    assert int(held.group(1)) < len(mid["id"])
+    variables = {**SLIDE, "data": slide_data, "economy": "yes", "wallstore": "yes", "restart_every": 250, "mu": 0.0,
+                 "params": include_path("calibrated"), "restart": "slide.250.restart", "prefix": "resumed"}
+    resumed = run_lammps(DECK.read_text(), tmp_path, vars=variables, name="resume.lmp", timeout=300)
+    assert "sliding drop: start at step 250" in resumed.log
+    last_b = read_restart(tmp_path, f"resumed.{STEPS}.restart")
+    pos, vel = compare_fluid(last_b, last_a)
+    assert pos < TOL_TRAJECTORY and vel < TOL_TRAJECTORY, (pos, vel)
+    assert np.array_equal(wall_ids(last_b), data_ids(slide_data, 2))
+    assert int(STORE_RE.search(resumed.log).group(1)) > 0
+
+
+STORE_DECK = ERRDECK.replace("run 0\n", """thermo_style custom step atoms f_act[7]
+thermo 5
+run 20
+write_data after.data
+""")
+
+
+def test_write_data_after_a_run_with_the_wall_store_holds_every_atom(tmp_path, slide_data):
+    deck = STORE_DECK % {**GOOD, "fix": "fix act wall pfsph/wall/active fluid store yes keep other"}
+    run = run_lammps(deck, tmp_path, vars={"data": slide_data, "params": include_path("calibrated")})
+    rows = [ln.split() for ln in run.log.splitlines() if re.match(r"^\s+(5|10|15)\s+\d+\s+\d+\s*$", ln)]
+    total = len(data_ids(slide_data, 1)) + len(data_ids(slide_data, 2))
+    # keep other (= the whole wall): nothing is stored
+    assert rows and all(int(r[1]) == total and int(r[2]) == 0 for r in rows)
+    deck = STORE_DECK % {**GOOD, "fix": "fix act wall pfsph/wall/active fluid store yes"}
+    run = run_lammps(deck, tmp_path, vars={"data": slide_data, "params": include_path("calibrated")})
+    rows = [ln.split() for ln in run.log.splitlines() if re.match(r"^\s+(5|10|15)\s+\d+\s+\d+\s*$", ln)]
+    assert rows and all(int(r[1]) + int(r[2]) == total and int(r[2]) > 0 for r in rows)
+    after = tmp_path / "after.data"
+    assert re.search(rf"^{total} atoms$", after.read_text(), re.M)
+    for atom_type in (1, 2):
+        assert np.array_equal(data_ids(after, atom_type), data_ids(slide_data, atom_type))
+
+
+def test_stored_atoms_come_back_after_the_sub_domains_moved(tmp_path, slide_data):
+    """2 ranks, fix balance moving the cut in x during the run: stored atoms whose position another
+    rank owns by the end come back there (sent to all ranks, created by the owner)."""
+    # the weight makes the atoms at x < 6 h heavy: at the setup, with the whole wall held, the cut
+    # goes to low x; once the wall there is stored it goes back towards 12 h, and the stored atoms
+    # between the two cuts then belong to the other rank
+    fix = ("fix act wall pfsph/wall/active fluid store yes\nvariable w atom 1+20*(x<6)\n"
+           "fix bal all balance 5 1.05 shift x 20 1.0 weight var w out cuts.txt")
+    deck = STORE_DECK.replace("thermo 5", "thermo_modify lost error\nthermo 5") % {**GOOD, "fix": fix}
+    run = run_lammps(deck, tmp_path, nprocs=2, vars={"data": slide_data, "params": include_path("calibrated")})
+    assert re.search(r"2 by 1 by 1 MPI processor grid", run.log)
+    # the x of node 2 (the cut) in every frame of fix balance's mesh file
+    lines = (tmp_path / "cuts.txt").read_text().splitlines()
+    cuts = [float(lines[k + 2].split()[2]) for k, ln in enumerate(lines) if ln.startswith("ITEM: NODES")]
+    after = tmp_path / "after.data"
+    for atom_type in (1, 2):
+        assert np.array_equal(data_ids(after, atom_type), data_ids(slide_data, atom_type))
+    assert len(cuts) >= 2 and cuts[0] < 6.0 and max(cuts) - cuts[0] > 4.0, cuts
+
+
+def test_the_wall_store_needs_the_setup_of_each_run(tmp_path, slide_data):
+    deck = ERRDECK.replace("run 0\n", "run 5\nrun 5 pre no\n") % {
+        **GOOD, "fix": "fix act wall pfsph/wall/active fluid store yes"}
+    run = run_lammps(deck, tmp_path, vars={"data": slide_data, "params": include_path("calibrated")}, check=False)
+    assert run.returncode != 0 and "'run ... pre no' is not possible" in run.output
+
+
+STORE_ERRORS = [
+    ({"fix": "fix act wall pfsph/wall/active fluid store maybe"}, "store must be yes or no, not 'maybe'"),
+    ({"fix": "fix act wall pfsph/wall/active fluid store"}, "keyword store needs a value"),
+    ({"fix": "fix act wall pfsph/wall/active fluid store yes keep nowhere"}, "keep group 'nowhere' does not exist"),
+    ({"fix": "fix act wall pfsph/wall/active fluid store yes keep"}, "keyword keep needs a group"),
+    ({"fix": "fix act wall pfsph/wall/active fluid keep other"}, "keep other needs store yes"),
+    ({"fix": "fix act wall pfsph/wall/active fluid store yes", "nve": "fix nve fluid nve\nfix def all deform 1 x scale 1.01"},
+     "store yes needs a box that no fix deform changes"),
+]
+
+
+@pytest.mark.parametrize("change, message", STORE_ERRORS, ids=[m[:40] for _, m in STORE_ERRORS])
+def test_wall_store_errors(tmp_path, error_data, change, message):
+    run = run_lammps(error_deck(**change), tmp_path, vars={"data": error_data, "params": include_path("calibrated")},
+                     check=False)
+    assert run.returncode != 0
+    errors = [ln for ln in run.output.splitlines() if ln.startswith("ERROR")]
+    assert errors and message in errors[0], errors[:1]
+
+
+def test_the_stability_scan_reads_a_wall_store_log():
+    """With the store the Atoms column counts held atoms: its falls are no lost atoms there."""
+    from pfsph.stability import scan_log_text
+
+    table = ("   Step          Time          Atoms   \n         0   0   17365\n        50   1.0   4384\n"
+             "Loop time of 1.0 on 1 procs for 50 steps with 17365 atoms\n")
+    assert scan_log_text(table).lost == ["step 50: Atoms fell from 17365 to 4384"]
+    store = "fix pfsph/wall/active: store yes: wall atoms far from the fluid leave the atom arrays\n"
+    assert scan_log_text(store + table).lost == []
+
+
+def test_deck_refuses_an_unknown_wallstore(tmp_path, slide_data):
+    variables = {**SLIDE, "data": slide_data, "wallstore": "maybe", "params": include_path("calibrated")}
+    run = run_lammps(DECK.read_text(), tmp_path, vars=variables, check=False)
+    assert run.returncode != 0 and "ERROR: wallstore must be yes or no, not maybe" in run.output
+
+
 # ----------------------------------------------------------------------------- the measurement driver
 
 LOG = """Loop time of 2.5 on 1 procs for 200 steps with 472910 atoms
@@ -385,6 +589,16 @@ def test_driver_shares_are_taken_within_rounds(tmp_path):
     assert row["speedup"]["median"] == pytest.approx(10.0)
     # the CPU basis scales every run by its CPU share: equal shares here
     assert bench_wall.summarise(rows, "cpu")[0]["ms"]["no"]["median"] == pytest.approx(27.5)
+    assert row["share_store"] is None and row["speedup_store"] is None
+    # the store variant: its share and the economy / store ratio, within rounds
+    for rnd, ms in enumerate((4.0, 5.0, 4.4)):
+        rows.append({**rows[3 * rnd + 1], "variant": "store", "ms_per_step": str(ms)})
+    (row,) = bench_wall.summarise(rows)
+    assert row["share_store"]["median"] == pytest.approx(0.0)  # rounds: 0.0, 0.1, 0.0
+    assert row["speedup_store"]["median"] == pytest.approx(1.2)  # 5 / 4, 6 / 5, 4.4 / 4.4
+    assert "economy + store" in bench_wall.format_table([row])
+    assert bench_wall.parse_log(LOG + "; 1 went into the wall store and 1 came back (0 as the fluid neared "
+                                "them), at most 468131 stored at once\n")["stored_peak"] == 468131
     path = tmp_path / "w.csv"
     bench_wall.write_rows(path, rows, bench_wall.CSV_FIELDS)
     assert bench_wall.main(["--plot-only", str(path), "--plot", str(tmp_path / "w.png")]) == 0

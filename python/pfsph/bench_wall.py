@@ -7,7 +7,9 @@ case:
 
 * ``no``: the whole wall binned, listed and sent (``-var economy no``);
 * ``yes``: the wall economy (``-var economy yes``: only wall atoms near the fluid are listed);
-* ``free``: the same drop without a wall, in its own box (the fluid-only baseline).
+* ``free``: the same drop without a wall, in its own box (the fluid-only baseline);
+* ``store`` (only with ``--variants``): the economy and the wall store (``-var economy yes -var
+  wallstore yes``: wall atoms far from the fluid also leave LAMMPS's atom arrays).
 
 Two sets of cases: the paper's domain (128 x 64 h, flat wall, 472 k wall particles) at the drop
 radii of the paper's sliding runs (1.77, 2.5, 3.5, 4.31, 5.85 h), and a wall-area sweep at R = 2 h
@@ -22,6 +24,7 @@ and range.  Every run becomes one CSV row (``--csv``, default
 ``results/performance/wall_economy.csv``); ``--plot PNG`` draws the shares (CPU-time basis, below) from that CSV.
 
     python -m pfsph.bench_wall [--steps 200] [--repeats 3] [--csv FILE] [--plot PNG] [--extras]
+    python -m pfsph.bench_wall --variants yes store free --radii 1.77 2.5 --areas   # the store
     python -m pfsph.bench_wall --plot-only results/performance/wall_economy.csv --plot out.png
 
 ``--extras`` (or ``--only-extras``) adds three comparisons, interleaved and repeated the same way:
@@ -66,6 +69,8 @@ PAPER_RADII = (1.77, 2.5, 3.5, 4.31, 5.85)
 AREAS = ((16.0, 16.0), (32.0, 32.0), (64.0, 64.0), (128.0, 64.0))
 AREA_RADIUS = 2.0
 VARIANTS = ("no", "yes", "free")
+#: every variant a run can be (--variants): the default three and the wall store
+ALL_VARIANTS = ("no", "yes", "store", "free")
 #: the goal of issue 12: the wall takes less than this share of a step
 GOAL = 0.10
 
@@ -75,10 +80,11 @@ SECTION_RE = re.compile(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([0-9.eE
 BUILDS_RE = re.compile(r"Neighbor list builds = (\d+)")
 ACTIVE_RE = re.compile(r"WALL ECONOMY: (\d+) of (\d+) wall atoms active at the end")
 CPU_RE = re.compile(r"([0-9.]+)% CPU use with")
+STORED_RE = re.compile(r"at most (\d+) stored at once")
 
 CSV_FIELDS = ["set", "radius", "lx", "ly", "fluid", "wall", "variant", "round", "steps", "loop_s",
               "ms_per_step", "cpu_pct", "pair_s", "neigh_s", "comm_s", "modify_s", "other_s", "builds",
-              "active_wall"]
+              "active_wall", "stored_peak"]
 
 
 @dataclass(frozen=True)
@@ -216,15 +222,18 @@ def parse_log(text: str) -> dict:
     builds = BUILDS_RE.search(text, match.end())
     active = ACTIVE_RE.search(text)
     cpu = CPU_RE.search(text, match.end())
+    stored = STORED_RE.search(text)
     return {"loop_s": float(seconds), "steps": int(steps), "cpu_pct": float(cpu.group(1)) if cpu else float("nan"),
             **{f"{k}_s": sections.get(k, float("nan")) for k in ("pair", "neigh", "comm", "modify", "other")},
             "builds": int(builds.group(1)) if builds else -1,
-            "active_wall": int(active.group(1)) if active else -1}
+            "active_wall": int(active.group(1)) if active else -1,
+            "stored_peak": int(stored.group(1)) if stored else -1}
 
 
 def run_case(data: Path, variant: str, steps: int, workdir: Path) -> dict:
-    """One run of the deck's first stage on ``data``; ``variant`` is no, yes or free."""
-    variables = {"data": data, "economy": "yes" if variant == "yes" else "no", "eq": steps,
+    """One run of the deck's first stage on ``data``; ``variant`` is no, yes, store or free."""
+    variables = {"data": data, "economy": "yes" if variant in ("yes", "store") else "no",
+                 "wallstore": "yes" if variant == "store" else "no", "eq": steps,
                  "land": 0, "settle": 0, "hold": 0, "tilt": 0, "steps": 0, "every": steps,
                  "restart_every": 10 * steps}
     run = run_deck(find_deck(DECK), workdir, variables=variables, log_name="log.lammps", timeout=3600)
@@ -249,19 +258,28 @@ def step_ms(row: dict, basis: str = "wall") -> float:
 
 
 def summarise(rows: list[dict], basis: str = "wall") -> list[dict]:
-    """Per case: median time per step of each variant, and the wall shares and speed-up within rounds."""
+    """Per case: median time per step of each variant, and the wall shares and speed-up within rounds.
+
+    The variants of a case are those its rounds ran (``free`` and ``yes`` are needed); a share or
+    speed-up whose variant did not run is None.
+    """
     by_case: dict = {}
     for r in rows:
         key = (r["set"], float(r["radius"]), float(r["lx"]), float(r["ly"]))
         by_case.setdefault(key, {}).setdefault(int(r["round"]), {})[r["variant"]] = r
     table = []
     for (kind, radius, lx, ly), rounds in by_case.items():
-        full = [rd for rd in rounds.values() if all(v in rd for v in VARIANTS)]
+        ran = [v for v in ALL_VARIANTS if any(v in rd for rd in rounds.values())]
+        if "free" not in ran or "yes" not in ran:
+            continue
+        full = [rd for rd in rounds.values() if all(v in rd for v in ran)]
         if not full:
             continue
-        ms = {v: _stats([step_ms(rd[v], basis) for rd in full]) for v in VARIANTS}
+        ms = {v: _stats([step_ms(rd[v], basis) for rd in full]) for v in ran}
 
         def share(v):
+            if v not in ran:
+                return None
             return _stats([(step_ms(rd[v], basis) - step_ms(rd["free"], basis)) / step_ms(rd[v], basis)
                            for rd in full])
 
@@ -270,8 +288,11 @@ def summarise(rows: list[dict], basis: str = "wall") -> list[dict]:
             "set": kind, "radius": radius, "lx": lx, "ly": ly,
             "fluid": int(first["yes"]["fluid"]), "wall": int(first["yes"]["wall"]),
             "active_wall": int(first["yes"]["active_wall"]),
-            "ms": ms, "share_no": share("no"), "share_yes": share("yes"),
-            "speedup": _stats([step_ms(rd["no"], basis) / step_ms(rd["yes"], basis) for rd in full]),
+            "ms": ms, "share_no": share("no"), "share_yes": share("yes"), "share_store": share("store"),
+            "speedup": _stats([step_ms(rd["no"], basis) / step_ms(rd["yes"], basis) for rd in full])
+            if "no" in ran else None,
+            "speedup_store": _stats([step_ms(rd["yes"], basis) / step_ms(rd["store"], basis) for rd in full])
+            if "store" in ran else None,
             "builds": int(first["yes"]["builds"]),
         })
     return table
@@ -298,7 +319,15 @@ def read_csv(path: Path) -> list[dict]:
 def format_table(table: list[dict], basis: str = "wall") -> str:
     """The summary as markdown tables, one per set."""
     def pct(s):
+        if s is None:
+            return "-"
         return f"{100 * s['median']:.1f} ({100 * s['min']:.1f} to {100 * s['max']:.1f})"
+
+    def med(t, v):
+        return f"{t['ms'][v]['median']:.2f}" if v in t["ms"] else "-"
+
+    def times(s):
+        return "-" if s is None else f"{s['median']:.2f}"
 
     out = []
     for kind, title in (("size", "paper domain 128 x 64 h"), ("area", f"wall-area sweep")):
@@ -308,15 +337,19 @@ def format_table(table: list[dict], basis: str = "wall") -> str:
         what = "loop time" if basis == "wall" else "loop time x CPU share"
         out.append(f"\n{title}: ms per step ({what}), median of rounds; wall share (t_wall - t_free) / t_wall, "
                    "median (range) over rounds")
+        store = any("store" in t["ms"] for t in rows)
         out.append("| R (h) | wall (h x h) | fluid | wall particles | active wall (end) | free | no economy | "
-                   "economy | share, no economy (%) | share, economy (%) | speed-up |")
-        out.append("|---|---|---|---|---|---|---|---|---|---|---|")
+                   "economy | share, no economy (%) | share, economy (%) | speed-up |"
+                   + (" economy + store | share, economy + store (%) | economy / store |" if store else ""))
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|" + ("---|---|---|" if store else ""))
         for t in rows:
-            ms = t["ms"]
-            out.append(f"| {t['radius']:g} | {t['lx']:g} x {t['ly']:g} | {t['fluid']} | {t['wall']} | "
-                       f"{t['active_wall']} | {ms['free']['median']:.2f} | {ms['no']['median']:.2f} | "
-                       f"{ms['yes']['median']:.2f} | {pct(t['share_no'])} | {pct(t['share_yes'])} | "
-                       f"{t['speedup']['median']:.1f} |")
+            line = (f"| {t['radius']:g} | {t['lx']:g} x {t['ly']:g} | {t['fluid']} | {t['wall']} | "
+                    f"{t['active_wall']} | {med(t, 'free')} | {med(t, 'no')} | "
+                    f"{med(t, 'yes')} | {pct(t['share_no'])} | {pct(t['share_yes'])} | "
+                    f"{times(t['speedup'])} |")
+            if store:
+                line += f" {med(t, 'store')} | {pct(t['share_store'])} | {times(t['speedup_store'])} |"
+            out.append(line)
     return "\n".join(out)
 
 
@@ -340,7 +373,10 @@ def plot(table: list[dict], path: Path, basis: str = "cpu") -> Path:
             continue
         xs = [xof(t) for t in rows]
         for key, label, style in (("share_no", "whole wall listed (economy no)", "o-"),
-                                  ("share_yes", "wall economy (economy yes)", "s-")):
+                                  ("share_yes", "wall economy (economy yes)", "s-"),
+                                  ("share_store", "wall economy and store (wallstore yes)", "^-")):
+            if any(t.get(key) is None for t in rows):
+                continue
             med = [100 * t[key]["median"] for t in rows]
             lo = [100 * (t[key]["median"] - t[key]["min"]) for t in rows]
             hi = [100 * (t[key]["max"] - t[key]["median"]) for t in rows]
@@ -372,9 +408,12 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench_wall"
     parser.add_argument("--repeats", type=int, default=3, help="rounds of interleaved runs (default 3)")
     parser.add_argument("--radii", type=float, nargs="+", default=list(PAPER_RADII),
                         help="drop radii on the paper's domain, h (default: the paper's)")
-    parser.add_argument("--areas", type=float, nargs="+", default=[v for a in AREAS for v in a],
+    parser.add_argument("--areas", type=float, nargs="*", default=[v for a in AREAS for v in a],
                         metavar="L", help="wall sizes of the sweep as LX LY pairs, h")
     parser.add_argument("--area-radius", type=float, default=AREA_RADIUS, help="drop radius of the sweep, h")
+    parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=ALL_VARIANTS,
+                        help="variants to run (default: no yes free; store: the economy and the wall store); "
+                             "yes and free are always run")
     parser.add_argument("--csv", type=Path, default=Path("results/performance/wall_economy.csv"),
                         help="CSV of every run (default results/performance/wall_economy.csv)")
     parser.add_argument("--plot", type=Path, help="draw the wall shares into this PNG")
@@ -406,11 +445,13 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench_wall"
         return 0
     if args.steps < 1 or args.repeats < 1 or len(args.areas) % 2:
         parser.error("need --steps >= 1, --repeats >= 1 and --areas as LX LY pairs")
+    variants = [v for v in ALL_VARIANTS if v in set(args.variants) | {"yes", "free"}]
     areas = list(zip(args.areas[::2], args.areas[1::2]))
     items = cases(args.radii, areas, args.area_radius)
-    keys = [(c, v) for c in items for v in VARIANTS]
+    keys = [(c, v) for c in items for v in variants]
     host = machine()
-    print(f"wall economy benchmark: {len(items)} cases x {len(VARIANTS)} variants, {args.steps} steps each, "
+    print(f"wall economy benchmark: {len(items)} cases x {len(variants)} variants ({' '.join(variants)}), "
+          f"{args.steps} steps each, "
           f"{args.repeats} interleaved rounds")
     print(f"machine: {host['cpu']}, {host['cores']} cores; 1 MPI rank, 1 thread")
     rows = []
@@ -426,8 +467,9 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench_wall"
                        "fluid": counts["fluid"], "wall": counts["wall"] if variant != "free" else 0,
                        "variant": variant, "round": rnd, **res}
                 rows.append(row)
-                print(f"  round {rnd + 1}: {case.label:18s} {variant:4s}: {res['ms_per_step']:8.2f} ms/step, "
-                      f"{res['builds']} builds, active wall {res['active_wall']}", flush=True)
+                print(f"  round {rnd + 1}: {case.label:18s} {variant:5s}: {res['ms_per_step']:8.2f} ms/step, "
+                      f"{res['cpu_pct']:.0f} % CPU, {res['builds']} builds, active wall {res['active_wall']}, "
+                      f"stored {res['stored_peak']}", flush=True)
         extra_rows = run_extras(args.repeats, args.steps, tmp) if args.extras else []
     print(f"\n{len(rows) + len(extra_rows)} runs in {time.perf_counter() - start:.0f} s")
     write_rows(args.csv, rows, CSV_FIELDS)

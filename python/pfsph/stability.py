@@ -73,6 +73,9 @@ _HEADER = re.compile(r"^\s*Step\s")
 _LOOP = re.compile(r"^Loop time of ")
 _TOTAL = re.compile(r"^Total wall time:")
 _LOST = re.compile(r"Lost atoms")
+# fix pfsph/wall/active store yes: the Atoms column counts the atoms LAMMPS holds, which rises and
+# falls as wall atoms leave for the store and come back (LAMMPS's own lost-atom check still counts)
+_WALL_STORE = re.compile(r"^fix pfsph/wall/active: store yes")
 _DANGEROUS = re.compile(r"^Dangerous builds\s*=\s*(\d+)")
 _CRASH = re.compile("|".join(CRASH_PATTERNS), re.MULTILINE)
 
@@ -92,7 +95,8 @@ class LogScan:
     nonfinite : list of str
         Thermo rows holding a NaN or infinite value (``"step N: KEY = nan, ..."``).
     lost : list of str
-        ``Lost atoms`` lines and falls of the ``Atoms`` thermo column.
+        ``Lost atoms`` lines and falls of the ``Atoms`` thermo column (not in a log of the wall
+        store, ``fix pfsph/wall/active ... store yes``, whose Atoms column counts held atoms).
     runs_started, runs_finished : int
         Thermo headers (one per ``run``) and ``Loop time`` lines.
     first_step, last_step : int or None
@@ -129,7 +133,11 @@ def scan_log_text(text: str, name: str = "") -> LogScan:
     scan = LogScan(name=name)
     keys = None
     atoms = None
+    held_only = False
     for line in text.splitlines():
+        if _WALL_STORE.match(line):
+            held_only = True
+            continue
         if _ERROR.match(line):
             scan.errors.append(line.strip())
             continue
@@ -173,7 +181,7 @@ def scan_log_text(text: str, name: str = "") -> LogScan:
         bad = [k for k, v in row.items() if not math.isfinite(v)]
         if bad:
             scan.nonfinite.append(f"step {tokens[0]}: " + ", ".join(f"{k} = {row[k]:g}" for k in bad))
-        if "Atoms" in row and math.isfinite(row["Atoms"]):
+        if "Atoms" in row and math.isfinite(row["Atoms"]) and not held_only:
             if atoms is not None and row["Atoms"] < atoms:
                 scan.lost.append(f"step {tokens[0]}: Atoms fell from {atoms:g} to {row['Atoms']:g}")
             atoms = row["Atoms"]
