@@ -264,12 +264,14 @@ def figures(size: str) -> Path:
     table = PATHS.results / f"film_stability_{size}.csv"
     if not table.is_file():
         raise UsageError(f"no table {table}: run the size first")
-    rows = [r for r in ResultsTable(table).rows() if r.get("status") == "ok"]
-    frames = read_frames(_frames_table(size))
+    # the map of the first seed; the repeats with another seed are compared in docs/films_roughness.md
+    rows = [r for r in ResultsTable(table).rows() if r.get("status") == "ok" and str(r.get("seed", SEED)) == str(SEED)]
+    names = {r["name"] for r in rows}
+    frames = [f for f in read_frames(_frames_table(size)) if f.get("run") in names]
     PATHS.figures.mkdir(parents=True, exist_ok=True)
     out = PATHS.figures / f"film_stability_{size}.png"
     fig = plot_film_stability(rows, frames, title=f"films on a flat wall, mu = {MU:g}, box {SIZES[size]['box']:g} h "
-                                                   f"({size})")
+                                                   f"({size}, seed {SEED})")
     fig.savefig(out, dpi=130)
     return out
 
