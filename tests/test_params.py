@@ -80,7 +80,9 @@ def _rows(table):
 
 
 def test_slab_sigma_matches_the_calibration_table():
-    measured = {float(r["s_ff"]): float(r["sigma"]) for r in _rows("sigma_slab") if r["cohesion"] == "shared"}
+    # the calibration's setup (slab-shared-s<s_ff>); the rows that vary the setup measure the method's spread
+    measured = {float(r["s_ff"]): float(r["sigma"]) for r in _rows("sigma_slab")
+                if r["name"] == f"slab-shared-s{float(r['s_ff']):g}"}
     assert set(params.SLAB_SIGMA) <= set(measured)
     for s_ff, sigma in params.SLAB_SIGMA.items():
         assert sigma == pytest.approx(measured[s_ff], abs=0.005), f"SLAB_SIGMA[{s_ff}]"
