@@ -120,7 +120,7 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
-  double bfx[PAIR_BLOCK], bfy[PAIR_BLOCK], bfz[PAIR_BLOCK];
+  double bfx[PAIR_BLOCK], bfy[PAIR_BLOCK], bfz[PAIR_BLOCK], bev[PAIR_BLOCK];
 
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
@@ -130,12 +130,12 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
     const double mi = MASSES == MASS_PER_ATOM ? rmass[i] : mass[itype];
     const double inv_rhoi = inv_rho[i];
     const double p_rho2_i = p_rho2[i];
-    const double *s_i = s[itype];
     const double *mu_i = mu[itype];
     const double *coh1_i = coh1[itype];
     const double *coh2_i = coh2[itype];
     const double *rep_f0_i = rep_f0[itype];
     const double *rep_inv_i = rep_inv[itype];
+    const double *rep_rc_i = rep_rc[itype];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
@@ -194,6 +194,27 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
       }
 
       if (evflag) {
+        if (eflag) {
+          // the pair energies of the block, vectorised as the forces are: the cohesion potential
+          // U(r) of cohesion_energy() and the repulsion's of repulsion_energy(), the same
+          // expressions; both are exactly 0 for a pair with s = 0 and F0 = 0
+#pragma omp simd
+          for (int k = 0; k < nblock; k++) {
+            const int j = jblock[k] & NEIGHMASK;
+            const double delx = xtmp - x[3 * j + 0];
+            const double dely = ytmp - x[3 * j + 1];
+            const double delz = ztmp - x[3 * j + 2];
+            const int jtype = type[j];
+            const double r = sqrt(delx * delx + dely * dely + delz * delz);
+            double e = coh1_i[jtype] * PFSPH::kernel_shape_tail(q1_per_r * r) / q1_per_r +
+                coh2_i[jtype] * PFSPH::kernel_shape_tail(q2_per_r * r) / q2_per_r;
+            if (REPULSION) {
+              const double t = PFSPH::clamp_zero(1.0 - r * rep_inv_i[jtype]);
+              e += rep_f0_i[jtype] * rep_rc_i[jtype] * t * t * t / 3.0;
+            }
+            bev[k] = e;
+          }
+        }
         for (int k = 0; k < nblock; k++) {
           const int j = jblock[k] & NEIGHMASK;
           const double delx = xtmp - x[3 * j + 0];
@@ -201,13 +222,7 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
           const double delz = ztmp - x[3 * j + 2];
           const double rsq = delx * delx + dely * dely + delz * delz;
           if (rsq == 0.0 || rsq >= cutsq_global) continue;
-          const int jtype = type[j];
-          double evdwl = 0.0;
-          if (eflag) {
-            if (s_i[jtype] != 0.0) evdwl = cohesion_energy(itype, jtype, sqrt(rsq));
-            if (REPULSION && rep_f0_i[jtype] != 0.0) evdwl += repulsion_energy(itype, jtype, sqrt(rsq));
-          }
-          tally(i, j, nlocal, newton_pair, evdwl, bfx[k], bfy[k], bfz[k], delx, dely, delz);
+          tally(i, j, nlocal, newton_pair, eflag ? bev[k] : 0.0, bfx[k], bfy[k], bfz[k], delx, dely, delz);
         }
       }
     }
