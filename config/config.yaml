@@ -115,6 +115,42 @@ sizes:
       vars: {s_sf: "{s_sf}", alpha: "{alpha}", mu: "{mu}", g: 0.0003417, eq: 500, land: 1500, settle: 1000,
              hold: 1000, tilt: 1000, steps: 24000, restart_every: 4000, every: 200}
 
+  resolution:                    # docs/convergence.md: critical angles and Ca against R at fixed Bo', Bo
+    # Resolution sequences, not physics grids: only R/h changes.  scale_with_radius keeps the physics of
+    # the reference radius: g ~ R^-2 holds Bo (eq. 26) and Bo' (eq. 27), stage lengths ~ R^2 hold the run
+    # in viscous times rho R^2 / mu (dalpha ~ R^-2: the tilt rate per viscous time too), and the
+    # onset threshold ~ R holds the critical drop's onset at one fraction of the drop.  The reference
+    # points are laptop runs: critical R = 2.5 h at theta0 = 80 (alpha_c = 27 deg, Bo' = 0.88), sliding
+    # R = 2 h at theta0 = 80, alpha = 90 (Ca = 0.025 at its plateau).
+    critical:
+      radius: [1.5, 2, 2.5, 3, 3.5]
+      theta0: [80]
+      box: [16, 16]
+      lz: 12
+      wall_thickness: 1
+      gap: 0.5
+      ranks: 1
+      mem_mb: 2000
+      runtime: 120
+      vars: {s_sf: "{s_sf}", g: 0.000492, eq: 500, ramp: 2000, settle: 1500, hold: 900, maxchunks: 4,
+             refblocks: 4, block: 150, onset: 0.25, dalpha: 1.0, alpha_max: 90, restart_every: 3000, every: 150}
+      scale_with_radius: {radius: 2.5, vars: {g: -2, ramp: 2, settle: 2, hold: 2, dalpha: -2, onset: 1}}
+    sliding:
+      radius: [1.5, 2, 2.5, 3]
+      theta0: [80]
+      alpha: [90]
+      mu: [0.1]
+      box: [32, 16]
+      lz: 12
+      wall_thickness: 1
+      gap: 0.5
+      ranks: 1
+      mem_mb: 2000
+      runtime: 180
+      vars: {s_sf: "{s_sf}", alpha: "{alpha}", mu: "{mu}", g: 0.0003417, eq: 500, land: 1500, settle: 1000,
+             hold: 1000, tilt: 1000, steps: 24000, restart_every: 4000, every: 200}
+      scale_with_radius: {radius: 2, vars: {g: -2, land: 2, settle: 2, hold: 2, tilt: 2, steps: 2}}
+
   paper:                         # the paper's grid: section 4.1, and 4.2 on 128 x 64 x 16 h
     critical:                    # R_eq 1.77-5.85 h (9 radii), theta0 60-110 deg
       radius: [1.77, 2.28, 2.79, 3.3, 3.81, 4.32, 4.83, 5.34, 5.85]

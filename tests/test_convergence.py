@@ -163,6 +163,20 @@ def hand_made_results(root):
     land.append({**land[-1], "name": "R5-ssf0.06-hold1000x12", "R": 5.0, "stability": "failed", "theta_cap": 10.0})
     write_csv(root / "convergence" / "theta0_landing.csv", land)
     write_csv(root / "convergence" / "theta0_smoke.csv", [{**land[0], "theta_cap": 1.0}])
+    # the inclined campaigns' resolution size: Ca exact in h^2, one drop without a plateau left out;
+    # critical angles exact in h^1
+    slide = [{"name": f"sliding/R{R:g}_ssf0.035_a90_mu0.1", "R": R, "theta0": 80, "alpha": 90, "mu": 0.1,
+              "ca": 0.025 * (1 - 1.0 / R ** 2), "ca_err": 1e-6, "plateau_found": "True",
+              "fluid_particles": 160 * R ** 3, "steps_run": 6000 * R ** 2, "wall_s": R ** 5, "cores": 1}
+             for R in (1.5, 2.0, 2.5, 3.0)]
+    slide.append({**slide[-1], "name": "sliding/R4_ssf0.035_a90_mu0.1", "R": 4.0, "ca": 0.9, "plateau_found": "False"})
+    write_csv(root / "inclined" / "sliding_resolution.csv", slide)
+    crit = [{"name": f"critical/R{R:g}_ssf0.035", "R": R, "theta0": 80, "critical_theta_min_mean": 70 - 3 / R,
+             "critical_theta_min_std": 1e-4, "critical_theta_max_at_critical": 80 + 2 / R,
+             "critical_theta_max_std": 1e-4, "critical_bo_prime": 0.9 + 0.001 * R, "critical_bo_prime_err": 0.03,
+             "fluid_particles": 160 * R ** 3, "steps_run": 10000, "wall_s": R ** 3, "cores": 1}
+            for R in (1.5, 2.0, 2.5, 3.0)]
+    write_csv(root / "inclined" / "critical_resolution.csv", crit)
 
 
 def test_report_is_drawn_from_csv_rows_alone(tmp_path):
@@ -190,6 +204,19 @@ def test_report_is_drawn_from_csv_rows_alone(tmp_path):
     assert driver.extrapolation.asymptotic and driver.extrapolation.order == pytest.approx(1.0, abs=1e-3)
     assert driver.extrapolation.q_inf == pytest.approx(70.0, abs=1e-2)
     assert not any("smoke" in s.series.family for s in report)
+    # the inclined resolution sequences: the drop without a plateau is left out of Ca
+    ca = next(s for s in report if s.series.quantity == "ca_sliding")
+    assert ca.series.knob == "R_fixed_bo" and ca.series.setting == [1.5, 2.0, 2.5, 3.0]
+    assert ca.series.label == "theta0 = 80, alpha = 90, mu = 0.1"
+    assert ca.extrapolation.asymptotic and ca.extrapolation.order == pytest.approx(2.0, abs=1e-3)
+    assert ca.extrapolation.q_inf == pytest.approx(0.025, rel=1e-4)
+    tmin = next(s for s in report if s.series.quantity == "critical_theta_min")
+    assert tmin.extrapolation.order == pytest.approx(1.0, abs=1e-3)
+    assert tmin.extrapolation.q_inf == pytest.approx(70.0, abs=1e-3)
+    tmax = next(s for s in report if s.series.quantity == "critical_theta_max")
+    assert tmax.extrapolation.q_inf == pytest.approx(80.0, abs=1e-3)
+    bo = next(s for s in report if s.series.quantity == "critical_bo_prime")
+    assert not bo.extrapolation.asymptotic  # constant: the changes are within the noise
     out = tmp_path / "out"
     written = write_outputs(report, out)
     names = sorted(p.name for p in written)
@@ -205,13 +232,16 @@ def test_report_is_drawn_from_csv_rows_alone(tmp_path):
     # within 5 %: R = 4 h is 5.0 % off plus the uncertainty of Q_inf: none qualifies
     assert srow["0.05"]["recommended"] == ""
     assert any(r["quantity"] == "sigma_slab" and r["reason"].startswith("no sequence") for r in rows)
+    assert not any(r["quantity"] == "ca_sliding" and r["reason"].startswith("no sequence") for r in rows)
+    assert "convergence_ca_sliding.png" in names and "convergence_critical_theta_min.png" in names
 
 
 def test_summary_of_the_committed_tables():
     """The numbers docs/convergence.md quotes, from results/ as committed."""
     from pfsph.speed_accuracy import build
 
-    report = {(s.series.quantity, s.series.knob, s.series.label): s for s in build(REPO / "results")}
+    report = {(s.series.quantity, s.series.knob, s.series.label): s for s in build(REPO / "results")
+              if s.series.family == ""}
     adv06 = report[("theta_advancing", "R", "s_sf = 0.06")].extrapolation
     assert adv06.asymptotic and adv06.order == pytest.approx(2.04, abs=0.01)
     assert adv06.q_inf == pytest.approx(73.7, abs=0.1)

@@ -131,7 +131,7 @@ def same_tables(a, b, tolerance):
 # ----------------------------------------------------------------------------- grid
 
 
-@pytest.mark.parametrize("size", ["smoke", "laptop", "paper"])
+@pytest.mark.parametrize("size", ["smoke", "laptop", "paper", "resolution"])
 def test_dry_run_has_the_grid(tmp_path, size):
     res = snakemake(tmp_path, "--dry-run", "--quiet", "rules", size=size)
     assert res.returncode == 0, res.stdout + res.stderr
@@ -170,6 +170,48 @@ def test_theta0_maps_to_the_calibrated_s_sf():
     runs = wf.grid(CONFIG, "paper", "sliding")
     assert {(r.theta0, r.s_sf) for r in runs} == {(60.0, 0.06), (80.0, 0.035), (110.0, 0.01)}
     assert runs[0].key == "R1.77_ssf0.06_a10_mu0.01"
+
+
+def test_resolution_size_scales_gravity_and_stages_with_the_radius():
+    """size resolution: g ~ R^-2 keeps Bo' (eq. 27) of its reference radius, stage lengths ~ R^2."""
+    from pfsph.analysis.dimensionless import bond_number_prime
+
+    c = wf.run_config(CONFIG, "resolution", "sliding")
+    ref, big = wf.run_vars(c, 2.0), wf.run_vars(c, 3.0)
+    assert ref == c["vars"]  # the reference radius runs the size's own numbers
+    assert big["g"] == pytest.approx(ref["g"] * (2.0 / 3.0) ** 2, rel=1e-5)
+    assert big["steps"] == round(ref["steps"] * 2.25) and isinstance(big["steps"], int)
+    assert big["mu"] == ref["mu"] and big["eq"] == ref["eq"]  # not named: unchanged
+    assert (bond_number_prime(39.2, big["g"], 3.0, 0.25, 90) ==
+            pytest.approx(bond_number_prime(39.2, ref["g"], 2.0, 0.25, 90), rel=1e-5))
+    assert wf.run_steps(c, 3.0) > wf.run_steps(c, 2.0) == wf.run_steps(c)
+    crit = wf.run_config(CONFIG, "resolution", "critical")
+    small = wf.run_vars(crit, 1.5)
+    assert small["dalpha"] == pytest.approx(1.0 * (2.5 / 1.5) ** 2, rel=1e-5)  # float stays float
+    assert small["onset"] == pytest.approx(0.25 * 1.5 / 2.5)
+    assert wf.run_vars(wf.run_config(CONFIG, "laptop", "sliding"), 3.0) == CONFIG["sizes"]["laptop"]["sliding"]["vars"]
+
+
+@pytest.mark.parametrize("spec, message", [
+    ({"radius": 2, "vars": {"nothere": 1}}, "names 'nothere', which is not among the vars"),
+    ({"radius": 2, "vars": {"s_sf": 1}}, "var 's_sf' must be a number to scale"),
+    ({"radius": 2, "vars": {"g": "two"}}, "the exponent of 'g' must be a number"),
+    ({"radius": 0, "vars": {"g": -2}}, "reference radius must be > 0"),
+    ({"vars": {"g": -2}}, "scale_with_radius must be"),
+])
+def test_bad_scale_with_radius_is_an_error(spec, message):
+    c = {**wf.run_config(CONFIG, "laptop", "sliding"), "scale_with_radius": spec}
+    with pytest.raises(ParameterError, match=message):
+        wf.run_vars(c, 3.0)
+
+
+def test_dry_run_passes_the_scaled_variables(tmp_path):
+    res = snakemake(tmp_path, "--dry-run", "--printshellcmds", size="resolution")
+    assert res.returncode == 0, res.stdout + res.stderr
+    out = res.stdout + res.stderr
+    line = next(x for x in out.splitlines() if "run_deck.py" in x and "sliding/R3_" in x)
+    assert "--var g '0.000151867'" in line and "--var steps '54000'" in line
+    assert "--g 0.000151867" in next(x for x in out.splitlines() if "analyze sliding" in x and "sliding/R3_" in x)
 
 
 def test_estimate_states_core_hours():

@@ -17,12 +17,15 @@ in one knob:
 * ``wall_thickness``: 1 h and 2 h walls, where both went through the same s_sf before;
 * ``equil``: the equilibration of the free drops (1000 and 4000 steps at mu = 30);
 * the tables ``convergence/theta0_<size>.csv`` of the sequence driver ``calibration/convergence.py``
-  (one-stage landings in R and in hold length; not the smoke size).
+  (one-stage landings in R and in hold length; not the smoke size);
+* ``R_fixed_bo``: the inclined campaigns' size ``resolution`` (``inclined/critical_resolution.csv``,
+  ``inclined/sliding_resolution.csv``), R at fixed Bo and Bo' (g ~ R^-2, stage lengths ~ R^2).
 
 Quantities: ``sigma_laplace`` (sigma = R dP/2 inside r_v = R - 1.5 h), ``theta_advancing`` (cap-fit angle
 of the stages of an increasing s_sf list), ``theta_receding`` (the stages after the first of a
 decreasing list) and ``theta_landing`` (the first stage of a decreasing list, where the drop lands
-and spreads, and the single-stage landing cases).
+and spreads, and the single-stage landing cases); ``ca_sliding`` (Ca at the velocity plateau),
+``critical_theta_min``, ``critical_theta_max`` and ``critical_bo_prime`` (at the onset of sliding).
 
 Cost.  The committed wall times were measured on a shared 2-core machine whose load went from 2 to 6
 jobs: the same 9694-particle sessile scene ran at 40 steps/s in one case and 153 steps/s in another.
@@ -63,6 +66,10 @@ QUANTITIES = {
     "theta_advancing": ("theta0, advancing branch (cap fit)", "deg", False, (5.0, 2.0)),
     "theta_receding": ("theta0, receding branch (cap fit)", "deg", False, (5.0, 2.0)),
     "theta_landing": ("theta0 of the landing drop (first stage, cap fit)", "deg", False, (5.0, 2.0)),
+    "ca_sliding": ("Ca = mu v / sigma of the sliding drop at its plateau", "", True, (0.10, 0.05)),
+    "critical_theta_min": ("theta_min of the critical drop at its onset of sliding", "deg", False, (5.0, 2.0)),
+    "critical_theta_max": ("theta_max of the critical drop at its onset of sliding", "deg", False, (5.0, 2.0)),
+    "critical_bo_prime": ("Bo' (eq. 27) of the critical drop at its onset of sliding", "", True, (0.10, 0.05)),
 }
 #: knob -> axis title, format of one setting
 KNOBS = {
@@ -71,6 +78,7 @@ KNOBS = {
     "hold": ("stage length (hold x chunks) and stationarity test", "{}"),
     "wall_thickness": ("wall thickness", "wall {:g} h"),
     "equil": ("equilibration of the free drop", "equil {:g} steps"),
+    "R_fixed_bo": ("resolution R/h at fixed Bo, Bo' (g ~ R^-2, stages ~ R^2)", "R = {:g} h"),
 }
 #: the calibration's default setting of each quantity (marked in the charts): the free drop of the deck
 #: inputs/surface_tension.lmp and of `pfsph demo --free-drop` (R = 2.5 h, equilibrated 1000 steps); the sessile
@@ -78,16 +86,23 @@ KNOBS = {
 #: docs/calibration.md section 4.5 (1000 x <= 12 steps: the hold knob's value 12000) on a 1 h wall
 _SESSILE = {"R": 2.0, "hold": 12000.0, "wall_thickness": 1.0}
 DEFAULTS = {"sigma_laplace": {"R": 2.5, "R_slab": 2.5, "equil": 1000}, "theta_advancing": _SESSILE,
-            "theta_receding": _SESSILE, "theta_landing": _SESSILE}
+            "theta_receding": _SESSILE, "theta_landing": _SESSILE,
+            # the laptop campaigns' drops (config/config.yaml): sliding R = 2 h; critical R = 2-3 h, the
+            # resolution sequence's reference R = 2.5 h
+            "ca_sliding": {"R_fixed_bo": 2.0}, "critical_theta_min": {"R_fixed_bo": 2.5},
+            "critical_theta_max": {"R_fixed_bo": 2.5}, "critical_bo_prime": {"R_fixed_bo": 2.5}}
 #: the paper's drops (section 4): R_eq = 1.77-5.85 h
 PAPER_RADII = (1.77, 5.85)
 #: quantities of issue 13 for which results/ holds no sequence yet, and why
 MISSING = (
     ("sigma_slab", "one slab size only (5566 particles, 4000 steps per s_ff in calibration/sigma_slab.csv): no "
                    "resolution, box or run-length sequence"),
-    ("ca_sliding", "the sliding drops (inclined/sliding_laptop.csv) are all R = 2 h"),
-    ("critical_theta_min_max", "the critical drops (inclined/critical_laptop.csv) have R = 2, 2.5, 3 h at one g, so "
-                               "Bo' changes with R: a physics axis of Fig. 7, not a resolution sequence at fixed Bo"),
+    ("ca_sliding", "no inclined/sliding_resolution.csv with two radii at a plateau (pfsph campaign inclined "
+                   "resolution); the laptop sliding drops are all R = 2 h"),
+    ("critical_theta_min", "no inclined/critical_resolution.csv with two radii (pfsph campaign inclined "
+                           "resolution); the laptop critical drops share one g, so Bo' changes with R there"),
+    ("critical_theta_max", "as critical_theta_min"),
+    ("critical_bo_prime", "as critical_theta_min"),
     ("dt_factors", "no convergence run varies the factors of fix pfsph/dt yet (the sessile deck takes them as "
                    "-var cv ca cmu cs; the stability map varies them up to failure)"),
 )
@@ -422,6 +437,51 @@ def driver_series(results: Path) -> list:
     return out
 
 
+#: the resolution sequences of the inclined campaigns (config/config.yaml size ``resolution``): table ->
+#: (quantity, value column, its noise column, rows kept); a sliding drop counts only at a velocity plateau
+INCLINED = {
+    "inclined/sliding_resolution.csv": (
+        ("ca_sliding", "ca", "ca_err", lambda r: r.get("plateau_found") == "True"),),
+    "inclined/critical_resolution.csv": (
+        ("critical_theta_min", "critical_theta_min_mean", "critical_theta_min_std", None),
+        ("critical_theta_max", "critical_theta_max_at_critical", "critical_theta_max_std", None),
+        ("critical_bo_prime", "critical_bo_prime", "critical_bo_prime_err", None)),
+}
+
+
+def inclined_series(results: Path) -> list:
+    """Resolution sequences at fixed Bo and Bo' of the inclined campaigns' size ``resolution``
+    (:data:`INCLINED`): the critical angles and Bo' at the onset of sliding, and Ca at the plateau.
+
+    The work of a run is its fluid particle-steps (constant-density wall, wall-wall pairs excluded, the
+    far wall left out by the wall economy), priced at the best throughput among the table's runs."""
+    out = []
+    for table, quantities in INCLINED.items():
+        path = results / table
+        if not path.is_file():
+            continue
+        rows = [r for r in ResultsTable(path).rows() if _f(r.get("R")) > 0]
+        prices = _priced({r["name"]: (_f(r["fluid_particles"]) * _f(r.get("steps_run") or r.get("steps")),
+                                      _f(r["wall_s"]) * (_f(r.get("cores")) or 1.0)) for r in rows})
+        for quantity, column, noise, keep in quantities:
+            groups = defaultdict(list)
+            for r in rows:
+                if math.isfinite(_f(r.get(column))) and (keep is None or keep(r)):
+                    groups[(_f(r["theta0"]), _f(r.get("alpha")), _f(r.get("mu")))].append(r)
+            for (theta0, alpha, mu), members in sorted(groups.items()):
+                if len({_f(r["R"]) for r in members}) < 2:
+                    continue
+                label = f"theta0 = {theta0:g}" + (f", alpha = {alpha:g}, mu = {mu:g}" if math.isfinite(alpha) else "")
+                seq = Series(quantity, "R_fixed_bo", label,
+                             note=f"{table}: g ~ R^-2 and stage lengths ~ R^2 (config/config.yaml, scale_with_radius)")
+                for r in sorted(members, key=lambda r: _f(r["R"])):
+                    R = _f(r["R"])
+                    seq.add(R, 1.0 / R, _f(r[column]), _f(r.get(noise)), prices[r["name"]], r["name"],
+                            KNOBS["R_fixed_bo"][1].format(R))
+                out.append(seq)
+    return out
+
+
 def analyze(seq: Series) -> SeriesResult:
     """Extrapolation, error bounds, Pareto front and recommendations of one sequence."""
     q_err = seq.q_err if all(math.isfinite(e) for e in seq.q_err) else None
@@ -441,7 +501,7 @@ def build(results) -> list:
     results = Path(results)
     if not results.is_dir():
         raise MissingFileError(f"results folder {str(results)!r} does not exist")
-    series = sigma_series(results) + theta_series(results) + driver_series(results)
+    series = sigma_series(results) + theta_series(results) + driver_series(results) + inclined_series(results)
     return [analyze(s) for s in series]
 
 
@@ -479,7 +539,10 @@ def summary_rows(report) -> list:
                 "default_error": "" if d is None else _num(res.error[d], 3),
                 "reason": e.reason, "note": s.note,
             })
+    have = {res.series.quantity for res in report}
     for quantity, why in MISSING:
+        if quantity in have:
+            continue
         rows.append({"quantity": quantity, "knob": "", "series": "", "runs": 0, "asymptotic": "",
                      "reason": f"no sequence: {why}"})
     return rows

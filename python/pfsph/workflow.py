@@ -159,11 +159,55 @@ def wall_particles(box, thickness: float, density: float = NUMBER_DENSITY) -> in
     return nx * ny * (int(math.ceil(float(thickness) / az - 1e-9)) + 1)
 
 
-def run_steps(campaign_config: dict) -> int:
+def run_vars(campaign_config: dict, radius: float | None = None) -> dict:
+    """The deck -var of one run of drop radius ``radius`` (h): the size's ``vars``, with those named in
+    its ``scale_with_radius`` scaled as a power of the radius.
+
+    ``scale_with_radius: {radius: R0, vars: {g: -2, steps: 2}}`` makes a resolution sequence at fixed
+    dimensionless groups: ``g = g(R0) (R/R0)^-2`` keeps Bo (eq. 26) and Bo' (eq. 27) at their R0 values,
+    and ``steps = steps(R0) (R/R0)^2`` keeps the run length in viscous times rho R^2 / mu.  A scaled
+    value that is an integer at R0 (a step count) is rounded to an integer.
+
+    Raises
+    ------
+    ParameterError
+        For a malformed ``scale_with_radius``, a scaled name that is not among the ``vars`` or is not a
+        number, or a non-positive radius.
+    """
+    v = dict(campaign_config.get("vars") or {})
+    spec = campaign_config.get("scale_with_radius")
+    if not spec:
+        return v
+    if not isinstance(spec, dict) or set(spec) != {"radius", "vars"} or not isinstance(spec["vars"], dict):
+        raise ParameterError(f"scale_with_radius must be {{radius: R0, vars: {{name: exponent}}}}, got {spec!r}")
+    r0 = float(spec["radius"])
+    if not (math.isfinite(r0) and r0 > 0):
+        raise ParameterError(f"scale_with_radius: the reference radius must be > 0 h, got {spec['radius']!r}")
+    if radius is None:
+        return v
+    r = float(radius)
+    if not (math.isfinite(r) and r > 0):
+        raise ParameterError(f"drop radius must be > 0 h, got {radius!r}")
+    for name, exponent in spec["vars"].items():
+        if name not in v:
+            raise ParameterError(f"scale_with_radius names {name!r}, which is not among the vars "
+                                 f"({', '.join(sorted(v))})")
+        value = v[name]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"scale_with_radius: var {name!r} must be a number to scale, got {value!r}")
+        if isinstance(exponent, bool) or not isinstance(exponent, (int, float)):
+            raise ParameterError(f"scale_with_radius: the exponent of {name!r} must be a number, got {exponent!r}")
+        scaled = value * (r / r0) ** exponent
+        v[name] = int(round(scaled)) if isinstance(value, int) else float(f"{scaled:.6g}")
+    return v
+
+
+def run_steps(campaign_config: dict, radius: float | None = None) -> int:
     """Steps of one run at most: the stage lengths named in ``stages`` summed (an entry ``a*b`` is the
     product of two -var values, e.g. ``hold*maxchunks``), plus, with ``tilt``, the tilt of the critical
-    drop: ``alpha_max / dalpha`` blocks of ``block`` steps."""
-    v = campaign_config.get("vars", {})
+    drop: ``alpha_max / dalpha`` blocks of ``block`` steps.  With ``radius``, the vars of that run
+    (:func:`run_vars`)."""
+    v = run_vars(campaign_config, radius)
     steps = 0
     for entry in campaign_config.get("stages", []):
         term = 1
@@ -191,7 +235,8 @@ def estimate(config: dict, size: str, throughput: dict | None = None) -> dict:
     Returns
     -------
     dict
-        ``size``, ``throughput`` and, per campaign, ``runs``, ``steps_per_run``, ``wall_particles``,
+        ``size``, ``throughput`` and, per campaign, ``runs``, ``steps_per_run`` (the longest run's, where
+        ``scale_with_radius`` scales them), ``wall_particles``,
         ``particle_steps``, ``fluid_particle_steps``, ``core_hours``, ``max_run_core_hours``;
         ``core_hours`` in all.
     """
@@ -204,18 +249,20 @@ def estimate(config: dict, size: str, throughput: dict | None = None) -> dict:
         if not c:
             continue
         runs = grid(config, size, name)
-        steps = run_steps(run_config(config, size, name))
+        rc = run_config(config, size, name)
+        most = max((run_steps(rc, run.R) for run in runs), default=run_steps(rc))
         nw = wall_particles(c["box"], c.get("wall_thickness", 1.0))
         core_s = psteps = fsteps = 0.0
         longest = 0.0
         for run in runs:
             nf = fluid_particles(run.R)
+            steps = run_steps(rc, run.R)
             seconds = steps * (nf / float(tp["fluid"]) + nw / float(tp["wall"]))
             core_s += seconds
             longest = max(longest, seconds)
             psteps += steps * (nf + nw)
             fsteps += steps * nf
-        out["campaigns"][name] = {"runs": len(runs), "steps_per_run": steps, "wall_particles": nw,
+        out["campaigns"][name] = {"runs": len(runs), "steps_per_run": most, "wall_particles": nw,
                                   "particle_steps": psteps, "fluid_particle_steps": fsteps,
                                   "core_hours": core_s / 3600.0, "max_run_core_hours": longest / 3600.0}
         total += core_s / 3600.0

@@ -50,13 +50,21 @@ def deck_args(w, campaign):
     c = wf.run_config(config, w.size, campaign)
     sc = size_campaign(w.size, campaign)
     phys = physical(w, campaign)
-    args = [f"--var prefix {campaign}", f"--ranks {sc.get('ranks', 1)}", f"--total-steps {wf.run_steps(c)}"]
-    for name, value in sc["vars"].items():
+    radius = float(w.R)
+    args = [f"--var prefix {campaign}", f"--ranks {sc.get('ranks', 1)}",
+            f"--total-steps {wf.run_steps(c, radius)}"]
+    for name, value in wf.run_vars(sc, radius).items():
         args.append(f"--var {name} '{str(value).format(**phys)}'")
     args += [f"--meta {k}={v}" for k, v in [("campaign", campaign), ("size", w.size), *phys.items()]]
     if c.get("restart_glob"):
         args.append(f"--restart-glob '{c['restart_glob']}'")
     return " ".join(args)
+
+
+def run_gravity_flag(w, campaign):
+    """``--g G`` of the analysis where the run's vars set a gravity (the deck's default is the paper's g)."""
+    v = wf.run_vars(size_campaign(w.size, campaign), float(w.R))
+    return f"--g {v['g']}" if "g" in v else ""
 
 
 def run_resources(campaign, key):

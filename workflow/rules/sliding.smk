@@ -36,8 +36,7 @@ rule analyze_sliding:
     params:
         dir=lambda w: run_dir(w, "sliding"),
         # the size's gravity, where its vars set one (the deck's default is the paper's g)
-        gflag=lambda w: (f"--g {size_campaign(w.size, 'sliding')['vars']['g']}"
-                         if "g" in size_campaign(w.size, "sliding")["vars"] else ""),
+        gflag=lambda w: run_gravity_flag(w, "sliding"),
     threads: 1
     resources:
         mem_mb=2000,
