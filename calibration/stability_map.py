@@ -77,7 +77,7 @@ BASE = {"R": 1.5, "s_sf": 0.06}
 #: the stated tolerances of "inaccurate": cap angle against the calibrated one [deg]; fluid particles deeper than
 #: leak_depth [h] below the top wall atom in any frame of the stage's dump (fix pfsph/check's default leak depth:
 #: resting fluid reaches 0.12 h into the hollows of the top layer, docs/stability.md), at most leak_tol of them
-TOLERANCES = {"theta_tol": 10.0, "leak_depth": 0.2, "leak_tol": 0}
+TOLERANCES = {"theta_tol": 10.0, "leak_depth": 0.2, "leak_tol": 0, "pair_fraction": 0.5, "paired_tol": 0.01}
 SIZES = {
     "smoke": {"vars": {"eq": 100, "ramp": 1000, "settle": 1000, "hold": 500, "maxchunks": 1, "every": 100}},
     "laptop": {"vars": {"eq": 100, "ramp": 1000, "settle": 1000, "hold": 1000, "maxchunks": 1, "every": 100}},
@@ -152,14 +152,21 @@ def detected_by(logs, texts=()) -> tuple:
     return "", ""
 
 
-def classify_point(logs, texts, exit_code, theta, leak, s_sf, expected) -> Verdict:
-    """classify_run with the angle tolerance, then the leak tolerance on top (fluid below the wall top)."""
+def classify_point(logs, texts, exit_code, theta, leak, s_sf, expected, paired=None) -> Verdict:
+    """classify_run with the angle tolerance, then the leak tolerance (fluid below the wall top) and the
+    pairing tolerance (``paired``: the largest fraction of paired fluid particles in a frame) on top."""
     ref = reference_theta(s_sf)
     verdict = classify_run(logs, exit_code=exit_code, texts=texts, expected_steps=expected,
                            quantity=theta, reference=ref, tolerance=TOLERANCES["theta_tol"] if ref else None)
     if verdict.status != FAILED and leak is not None and leak > TOLERANCES["leak_tol"]:
         reason = (f"leak: {leak} fluid particle(s) more than {TOLERANCES['leak_depth']:g} h below the top wall atom "
                   f"in a frame of the dump, more than the tolerance {TOLERANCES['leak_tol']}")
+        reasons = verdict.reasons if verdict.status == INACCURATE else ()
+        verdict = Verdict(INACCURATE, (*reasons, reason), verdict.notes, verdict.last_step)
+    if verdict.status != FAILED and paired is not None and paired > TOLERANCES["paired_tol"]:
+        reason = (f"particle pairing: {100 * paired:.3g} % of the fluid particles have a neighbour closer than "
+                  f"{TOLERANCES['pair_fraction']:g} x the spacing in a frame of the dump, more than the tolerance "
+                  f"{100 * TOLERANCES['paired_tol']:g} %")
         reasons = verdict.reasons if verdict.status == INACCURATE else ()
         verdict = Verdict(INACCURATE, (*reasons, reason), verdict.notes, verdict.last_step)
     return verdict
@@ -201,15 +208,28 @@ def deep_leak(dump: Path, depth: float) -> int:
     return most
 
 
+def pairing(dump: Path) -> dict:
+    """Nearest-neighbour statistics of the fluid over the dump's frames (pfsph.analysis.structure.Pairing):
+    the smallest distance, the largest and the last fraction of paired particles (nearest neighbour closer
+    than ``pair_fraction`` x the spacing n^(-1/3))."""
+    from pfsph.analysis.structure import Pairing
+    from pfsph.dumpio import open_dump
+
+    r = Pairing(open_dump(dump), fraction=TOLERANCES["pair_fraction"]).run().results
+    return {"nn_min": r.nn_min_all, "nn_median_last": float(r.nn_median[-1]), "paired_max": r.paired_max,
+            "paired_last": r.paired_last}
+
+
 def _cpu_children() -> float:
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
     return r.ru_utime + r.ru_stime
 
 
-def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None) -> dict:
+def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, redo: bool = False) -> dict:
     """Run, measure and classify the point ``p`` of ``size``, append its row to ``table`` and return it.
 
     ``runs``: the folder of the run folders (default ``runs/stability/<size>/`` of the checkout).
+    ``redo``: the row replaces the table's row of the same name.
     """
     from pfsph.run import run_deck
 
@@ -237,9 +257,11 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None) -
            "scale": f"{p['scale']:.10g}", "box": box(p["R"]), "particles": particles,
            "theta_ref": reference_theta(p["s_sf"]) or "", **TOLERANCES, "expected_steps": steps(size)}
     dump = work / f"sessile.s{p['s_sf']:g}.dump"
-    theta = leak = None
+    theta = leak = paired = None
     if exit_code == 0 and dump.is_file():
         leak = row["leak_deep"] = deep_leak(dump, TOLERANCES["leak_depth"])
+        row.update(pairing(dump))
+        paired = row["paired_max"]
         try:
             m = analyze_stage(dump)
             row.update(m)
@@ -250,7 +272,7 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None) -
     else:
         row["status"] = "run failed"
     row.update(dt_range(log.read_text(errors="replace") if log.is_file() else output))
-    verdict = classify_point(logs, texts, exit_code, theta, leak, p["s_sf"], steps(size))
+    verdict = classify_point(logs, texts, exit_code, theta, leak, p["s_sf"], steps(size), paired)
     who, message = detected_by(logs, texts)
     if verdict.status == STABLE:
         who = "-"
@@ -258,7 +280,7 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None) -
         who = "classifier"
     row.update({"last_step": -1 if verdict.last_step is None else verdict.last_step, "wall_s": t.seconds,
                 "core_s": core_s, "cores": cores(), **verdict.row(), "detected_by": who, "run_time_message": message})
-    table.append(row)
+    table.append(row, replace=redo)
     return row
 
 
@@ -302,6 +324,8 @@ def main(argv=None) -> int:
     p.add_argument("size", choices=sorted(SIZES), help="the grid (smoke, laptop)")
     p.add_argument("--only", nargs="*", help="run names, or planes (dt, wall, mu, R, S, cohesion), to run")
     p.add_argument("--list", action="store_true", help="list the runs, run nothing")
+    p.add_argument("--redo", action="store_true",
+                   help="run the --only runs again even where the table has them, and replace their rows")
     p.add_argument("--figures", action="store_true",
                    help="draw the map and the lines from the table into results/stability/figures/, run nothing")
     args = p.parse_args(argv)
@@ -324,9 +348,11 @@ def main(argv=None) -> int:
         raise SystemExit(f"error: no run or plane {', '.join(unknown)} in size {args.size}: "
                          f"choose from {', '.join(sorted(known))}")
     for q in grid:
-        if (args.only and q["name"] not in args.only and q["plane"] not in args.only) or table.done(q["name"]):
+        if args.only and q["name"] not in args.only and q["plane"] not in args.only:
             continue
-        row = run_one(args.size, q, table)
+        if table.done(q["name"]) and not (args.redo and args.only):
+            continue
+        row = run_one(args.size, q, table, redo=args.redo)
         print(q["name"], {k: row.get(k) for k in ("theta_cap", "leak_max", "leak_deep", "last_step", "wall_s", "core_s",
                                                   "stability", "detected_by")}, flush=True)
         if row["stability"] != STABLE:

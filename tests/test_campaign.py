@@ -21,6 +21,19 @@ def test_rows_are_keyed_by_name_and_the_header_widens(tmp_path):
         table.append({"wall_s": 1.0})
 
 
+def test_a_run_made_again_replaces_its_row_in_place(tmp_path):
+    table = ResultsTable(tmp_path / "t.csv")
+    for name in ("a", "b", "c"):
+        table.append({"name": name, "wall_s": 1.0})
+    table.append({"name": "b", "wall_s": 3.0, "paired_max": 0.02}, replace=True)
+    rows = table.rows()
+    assert [r["name"] for r in rows] == ["a", "b", "c"]
+    assert rows[1]["wall_s"] == "3" and rows[1]["paired_max"] == "0.02" and rows[0]["paired_max"] == ""
+    table.append({"name": "d", "wall_s": 4.0}, replace=True)  # nothing to replace: appended
+    table.append({"name": "a", "wall_s": 5.0})  # without replace: a second row
+    assert [r["name"] for r in table.rows()] == ["a", "b", "c", "d", "a"]
+
+
 def _append_many(path, tag, n):
     table = ResultsTable(path)
     for i in range(n):

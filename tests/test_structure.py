@@ -139,3 +139,27 @@ def test_bulk_deck_strains_the_box_and_dumps_what_the_analyses_read(lmp, tmp_pat
     assert u.trajectory.n_frames == 3
     s = st.Structure(u, r_max=0.9, dr=0.02).run()
     assert 0.25 < s.results.q6_mean < 0.6
+
+
+def test_pairing_of_a_crystal_and_of_collapsed_pairs(tmp_path):
+    """Pairing: an fcc crystal has no particle closer than a/sqrt(2); moving half of its particles onto
+    partners 0.05 h away pairs exactly that half, in that frame only."""
+    pos, box = fcc(4)
+    nn = st.nearest_neighbour(pos, box)
+    assert nn == pytest.approx(np.full(len(pos), box[0] / 4 / np.sqrt(2)))
+    paired = pos.copy()
+    n = len(pos) // 4
+    paired[1:2 * n:2] = paired[0:2 * n:2] + [0.05, 0.0, 0.0]  # every second of the first 2n onto its predecessor
+    frames = [(0, np.column_stack([np.arange(1, len(pos) + 1), np.ones(len(pos)), p])) for p in (pos, paired)]
+    frames[1] = (10, frames[1][1])
+    path = tmp_path / "pairs.dump"
+    dumpio.write_dump(path, frames, [(0, box[0]), (0, box[1]), (0, box[2])], columns=("id", "type", "x", "y", "z"))
+    r = st.Pairing(dumpio.open_dump(path, check_complete=False), periodic=True).run().results
+    assert r.spacing == pytest.approx(RHO ** (-1 / 3))
+    assert r.paired_fraction[0] == 0.0 and r.nn_min[0] == pytest.approx(box[0] / 4 / np.sqrt(2))
+    assert r.paired_fraction[1] == pytest.approx(2 * n / len(pos))
+    assert r.nn_min_all == pytest.approx(0.05) and r.paired_max == r.paired_last == pytest.approx(2 * n / len(pos))
+    with pytest.raises(ParameterError, match="fraction"):
+        st.Pairing(dumpio.open_dump(path, check_complete=False), fraction=2.0)
+    with pytest.raises(ParameterError, match="at least 2 positions"):
+        st.nearest_neighbour(pos[:1])

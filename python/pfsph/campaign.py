@@ -108,8 +108,9 @@ class ResultsTable:
         """Whether a run called ``name`` has a row."""
         return any(row.get("name") == name for row in self.rows())
 
-    def append(self, row: dict) -> None:
-        """Append ``row``, widening the header if it has new keys.
+    def append(self, row: dict, replace: bool = False) -> None:
+        """Append ``row``, widening the header if it has new keys; with ``replace``, in place of the rows
+        of the same name (a run made again).
 
         An exclusive lock on ``.<table>.lock`` beside the table keeps drivers running side by side from
         losing each other's rows; the table is replaced atomically.
@@ -121,10 +122,16 @@ class ResultsTable:
             fcntl.flock(lock, fcntl.LOCK_EX)
             rows = self.rows()
             keys = list(rows[0].keys()) if rows else []
+            new = {k: _fmt(v) for k, v in row.items()}
+            at = next((k for k, r in enumerate(rows) if r.get("name") == row["name"]), None) if replace else None
+            if at is not None:  # in place of the first row of that name, the others dropped
+                rows = [r for k, r in enumerate(rows) if k == at or r.get("name") != row["name"]]
+                rows[at] = new
+            else:
+                rows.append(new)
             for k in row:
                 if k not in keys:
                     keys.append(k)
-            rows.append({k: _fmt(v) for k, v in row.items()})
             tmp = self.path.with_suffix(".tmp")
             with open(tmp, "w", newline="", encoding="utf-8") as fh:
                 writer = csv.DictWriter(fh, fieldnames=keys)

@@ -13,6 +13,8 @@ Three measurements of the particle configuration, each a function on arrays and 
   over the N_b(i) neighbours j within ``cutoff`` (the first minimum of g(r)): 0.575 (q6) and
   0.191 (q4) in a perfect fcc crystal with its 12 nearest neighbours, about 1/sqrt(N_b) for
   random neighbours;
+* particle pairing (:func:`nearest_neighbour`, :class:`Pairing`): the nearest-neighbour distances
+  against the lattice spacing n^(-1/3), the signature of tensile clumping;
 * the mean-square displacement of unwrapped positions (:func:`msd`, :class:`RestMSD`),
   averaged over particles and time origins, the centre-of-mass drift removed; the diffusion
   coefficient D = slope/6 of a straight-line fit (:func:`diffusion`), or a plateau.
@@ -235,6 +237,23 @@ def diffusion(lag_times, msd_values, fit_from=0.2):
             "msd_end": float(y[-1]), "plateau_ratio": float(y[-1] / y[half]) if y[half] > 0 else np.nan}
 
 
+def nearest_neighbour(positions, box=None):
+    """Distance of each particle to its nearest neighbour [h] (periodic in an orthorhombic ``box``).
+
+    Raises
+    ------
+    ParameterError
+        For fewer than two particles.
+    """
+    positions = np.asarray(positions, dtype=float)
+    if positions.ndim != 2 or positions.shape[1] != 3 or len(positions) < 2:
+        raise ParameterError(f"nearest neighbours need at least 2 positions of 3 coordinates, got shape "
+                             f"{positions.shape}")
+    tree, pos = _tree(positions, _box_lengths(box))
+    d, _ = tree.query(pos, k=2)
+    return d[:, 1]
+
+
 def surface_depth(positions):
     """Distance of each particle from the convex hull of all of them [h] (> 0 inside).
 
@@ -362,6 +381,58 @@ class RestMSD(DropAnalysis):
         self.results.lag = np.arange(self.n_frames) * step
         self.results.msd = values
         self.results.update(diffusion(self.results.lag, values, self.fit_from))
+
+
+class Pairing(DropAnalysis):
+    """Particle pairing and tensile clumping: how close fluid particles come to each other.
+
+    SPH particles that attract each other through a negative pressure (tensile instability) or a
+    kernel whose gradient vanishes at short range (pairing) collapse into pairs and clumps closer
+    than the lattice spacing a = n^(-1/3).  A liquid keeps its nearest neighbours near a: at
+    n = 39.2 h^-3, a = 0.294 h, and an fcc lattice has them at 0.330 h.  Per frame this records the
+    smallest and the median nearest-neighbour distance and the fraction of fluid particles whose
+    nearest neighbour is closer than ``fraction`` x a.
+
+    Parameters
+    ----------
+    atoms : MDAnalysis.Universe or MDAnalysis.AtomGroup
+    fluid : str or MDAnalysis.AtomGroup, optional
+    density : float, optional
+        Number density n of the fluid [h^-3] that sets a (default 39.2, the model's rho0).
+    fraction : float, optional
+        A particle is paired when its nearest neighbour is closer than ``fraction`` x a
+        (default 0.5).
+    periodic : bool, optional
+        Periodic distances in the frame's (orthorhombic) box; False (default): open (a drop).
+
+    Results
+    -------
+    ``nn_min``, ``nn_median``, ``paired_fraction`` per frame; ``spacing`` (a), ``threshold``
+    (fraction x a), ``nn_min_all`` (smallest over frames), ``paired_max`` (largest fraction over
+    frames) and ``paired_last`` (the last frame's).
+    """
+
+    PER_FRAME = (PerFrame("nn_min"), PerFrame("nn_median"), PerFrame("paired_fraction"))
+
+    def __init__(self, atoms, fluid=FLUID_SELECTION, *, density=39.2, fraction=0.5, periodic=False, verbose=False):
+        super().__init__(atoms, fluid=fluid, verbose=verbose)
+        if not (np.isfinite(density) and density > 0):
+            raise ParameterError(f"density must be > 0 h^-3, got {density!r}")
+        if not (np.isfinite(fraction) and 0 < fraction <= 1):
+            raise ParameterError(f"fraction must be in (0, 1] of the spacing, got {fraction!r}")
+        self.density, self.fraction, self.periodic = float(density), float(fraction), periodic
+        self.spacing = self.density ** (-1.0 / 3.0)
+
+    def _single_frame(self):
+        d = nearest_neighbour(self.fluid.positions, self._ts.dimensions if self.periodic else None)
+        self._store({"nn_min": float(d.min()), "nn_median": float(np.median(d)),
+                     "paired_fraction": float(np.mean(d < self.fraction * self.spacing))})
+
+    def _conclude(self):
+        r = self.results
+        r.update({"spacing": self.spacing, "threshold": self.fraction * self.spacing,
+                  "nn_min_all": float(np.min(r.nn_min)), "paired_max": float(np.max(r.paired_fraction)),
+                  "paired_last": float(r.paired_fraction[-1])})
 
 
 def select_interior(atoms, depth, fluid=FLUID_SELECTION):
