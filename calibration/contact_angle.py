@@ -115,6 +115,11 @@ CASES = {
         **STATIONARY, **CALIBRATED}),
     "R2-const-t1-down-st2-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.07 0.06 0.05",
         **STATIONARY, **CALIBRATED}),
+    # the contact-angle windows with and without the remedy for the solid-like rest state (docs/model.md
+    # section 11: fix langevin at T = 0.003, damping time 10), the same three-stage histories
+    **{f"R2-const-t1-{d}-st2-win{'-noise0.003' if n else ''}-sff0.078": (
+        (2.0, 12.0, 1.0), {"wall": "constant", "slist": sl, **STATIONARY, **CALIBRATED, **({"noise": n} if n else {})})
+       for d, sl in (("up", "0.01 0.03 0.06"), ("down", "0.06 0.03 0.01")) for n in (0, 0.003)},
     # the paper's s_ff = 0.05 at Bo = 1 with its slab sigma (0.131)
     "R2-const-t1-up-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP, "sigma": 0.131, **STATIONARY}),
     "R2-const-t1-down-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN, "sigma": 0.131, **STATIONARY}),
@@ -244,7 +249,7 @@ def run_case(name: str, spec=None, table: ResultsTable = TABLE) -> None:
                "hold": variables["hold"], "maxchunks": variables["maxchunks"], "tol": variables["tol"], "stage_end_step": chunks.get(s, ""),
                "mu": variables["mu"], "wall_density": wall_density or 39.2, "wall_mass": wall_mass or 1.0,
                "wall_placement": wall_placement or "lattice",
-               "rhowall": variables.get("rhowall", 39.2), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
+               "rhowall": variables.get("rhowall", 39.2), "noise": variables.get("noise", 0.0), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"
         if status != "ok" and not dump.is_file():
             row["status"] = status

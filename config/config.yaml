@@ -8,7 +8,7 @@
 # A size fixes the grid and the numerics (box, stage lengths) of its runs; its runs live in
 # <runs>/<size>/<campaign>/<key>/ and its tables in <results>/<campaign>_<size>.csv.
 
-size: smoke                      # the grid to run: smoke | laptop | paper (--config size=...)
+size: smoke                      # the grid to run: smoke | laptop | paper | resolution (--config size=...)
 runs: runs/inclined              # run folders (scenes, dumps, logs, restart files): not committed
 results: results/inclined        # CSV tables and figures: committed
 

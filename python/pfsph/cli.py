@@ -968,7 +968,7 @@ def build_parser():
     q = cs.add_parser("estimate", help="core-hours of the campaigns (workflow/: sections 4-6) of a size, before "
                                        "running them",
                       epilog="Example: pfsph campaign estimate --size paper. The grids are config/config.yaml's.")
-    q.add_argument("--size", default="all", help="smoke, laptop, paper or all (default all)")
+    q.add_argument("--size", default="all", help="smoke, laptop, paper, resolution or all (default all)")
     q.add_argument("--cores", type=int, default=2, help="cores to convert core-hours to hours (default 2)")
     q.add_argument("--config", help="campaign configuration (default config/config.yaml of the checkout)")
     q.add_argument("--json", help="also write the estimate here")
@@ -977,7 +977,7 @@ def build_parser():
                       epilog="Examples: pfsph campaign inclined smoke; pfsph campaign inclined laptop -n (dry run); "
                              "pfsph campaign inclined paper --profile slurm. Every other argument goes to snakemake "
                              "(-n, --forcerun RULE, --until RULE, ...). docs/cluster.md, workflow/README.md.")
-    q.add_argument("size", metavar="SIZE", help="the grid of config/config.yaml: smoke, laptop or paper")
+    q.add_argument("size", metavar="SIZE", help="the grid of config/config.yaml: smoke, laptop, paper or resolution")
     _add_inclined_options(q)
     q.add_argument("snakemake_args", nargs=argparse.REMAINDER, metavar="...", help="snakemake arguments")
     q.set_defaults(func=_cmd_campaign_inclined)
@@ -989,7 +989,7 @@ def build_parser():
                           epilog=f"Examples: pfsph campaign {name} smoke; pfsph campaign {name} laptop -n (dry run); "
                                  f"pfsph campaign {name} paper --profile slurm. Every other argument goes to "
                                  "snakemake. The grids: config/config.yaml; workflow/README.md.")
-        q.add_argument("size", metavar="SIZE", help="the grid of config/config.yaml: smoke, laptop or paper")
+        q.add_argument("size", metavar="SIZE", help="the grid of config/config.yaml: smoke, laptop, paper or resolution")
         _add_inclined_options(q)
         q.add_argument("snakemake_args", nargs=argparse.REMAINDER, metavar="...", help="snakemake arguments")
         q.set_defaults(func=_cmd_campaign_inclined, workflow_campaign=name)
