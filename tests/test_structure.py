@@ -163,3 +163,29 @@ def test_pairing_of_a_crystal_and_of_collapsed_pairs(tmp_path):
         st.Pairing(dumpio.open_dump(path, check_complete=False), fraction=2.0)
     with pytest.raises(ParameterError, match="at least 2 positions"):
         st.nearest_neighbour(pos[:1])
+
+
+def test_sessile_deck_noise_remedy_is_off_by_default_and_on_when_asked(tmp_path):
+    """inputs/sessile_drop.lmp -var noise T adds fix langevin on the fluid (docs/model.md section 11); without it
+    the deck has no thermostat and two runs are identical, with it the trajectory changes."""
+    from conftest import REPO
+
+    from pfsph import scene
+    from pfsph.run import run_deck
+
+    out = {}
+    for tag, extra in (("off", {}), ("off2", {}), ("on", {"noise": 0.003})):
+        work = tmp_path / tag
+        work.mkdir()
+        wall = scene.flat_wall(6.0, 6.0, thickness=1.0, lz=8.0)
+        scene.place_droplet(wall, scene.droplet(radius=1.2, placement="lattice"), gap=0.5).write(work / "s.data")
+        res = run_deck(REPO / "inputs" / "sessile_drop.lmp", work, timeout=300,
+                       variables={"data": "s.data", "slist": "0.03", "eq": 20, "ramp": 40, "settle": 20, "hold": 40,
+                                  "maxchunks": 1, "every": 20, **extra})
+        log = (work / "log.lammps").read_text()
+        out[tag] = (log, dumpio.open_dump(work / "sessile.s0.03.dump").atoms.positions.copy())
+        assert res.output is not None
+    assert "fix             noise fluid langevin 0.003 0.003 10.0 4928 zero yes" in out["on"][0]
+    assert "langevin 0" not in out["off"][0] and "\nfix             noise" not in out["off"][0]
+    assert np.array_equal(out["off"][1], out["off2"][1])
+    assert not np.allclose(out["off"][1], out["on"][1], atol=1e-6)
