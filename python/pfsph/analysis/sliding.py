@@ -579,31 +579,20 @@ class SlidingDrop(DropAnalysis):
             ``volume``), ``surface`` (flat or local), and the deposit (:meth:`deposit`).
         """
         r = self.results
-        n_fluid = int(self.fluid.n_atoms)
-        volume = (n_fluid - self._n_film) / self.density
-        bo = dimensionless.bond_number(self.density, self.g, volume, self.sigma)
-        bo_sin = bo * math.sin(math.radians(self.alpha))
+        out = self._run_summary()
+        volume = out["volume"]
         p = r.plateau
         idx = self._plateau_frames
-        out = {"alpha": self.alpha, "mu": self.mu, "g": self.g, "sigma": self.sigma, "density": self.density,
-               "n_fluid": n_fluid, "volume": volume, "bo": bo, "bo_sin_alpha": bo_sin, "window": r.window,
-               "frames": int(self.n_frames), "t_first": float(self.times[0]), "t_last": float(self.times[-1]),
-               "plateau": p.as_dict(),
-               "thresholds": {"elongated_aspect": ELONGATED_ASPECT, "corner_ratio": CORNER_RATIO,
-                              "plateau_fraction": p.fraction, "min_duration": p.min_duration,
-                              "min_travel": p.min_travel, "contact_height": self._contact,
-                              "film_height": self._film},
-               "units": "model units (h = m = 1, time of the log); v_mm_s in mm/s (pfsph.units.PAPER_UNITS)"}
+        out.update({"plateau": p.as_dict(),
+                    "thresholds": {"elongated_aspect": ELONGATED_ASPECT, "corner_ratio": CORNER_RATIO,
+                                   "plateau_fraction": p.fraction, "min_duration": p.min_duration,
+                                   "min_travel": p.min_travel, "contact_height": self._contact,
+                                   "film_height": self._film},
+                    "units": "model units (h = m = 1, time of the log); v_mm_s in mm/s (pfsph.units.PAPER_UNITS)"})
         shape_keys = ("length", "width", "aspect", "rear_ratio", "front_ratio", "area")
         last = {k: float(r[k][-1]) for k in shape_keys}
         out["footprint_last"] = last
         out["shape_last"] = classify_footprint(last["aspect"], last["rear_ratio"])
-        out["trail_fraction_start"] = float(r.trail_fraction[0])
-        out["trail_fraction_last"] = float(r.trail_fraction[-1])
-        out["film_fraction_last"] = float(r.film_fraction[-1])
-        out["detect"] = self._detect
-        out["film_particles"] = self._n_film
-        out["surface"] = "flat (the wall's top layer)" if self._surface is None else "local (surface map)"
         # frames in which the drop had spread into a film (no column above film_height): left out of the track
         out["outcome"] = "drop"
         out["frames_without_drop"] = int(self._no_drop.sum())
@@ -627,33 +616,40 @@ class SlidingDrop(DropAnalysis):
                    film_fraction=float(np.mean(r.film_fraction[idx])))
         return out
 
+    def _run_summary(self):
+        """What :meth:`summary_dict` and :meth:`spread_summary` share: the run's parameters, V and Bo
+        (eq. 26; the film left out of V), the frames, the trailing-film and film fractions at the ends,
+        the tracked trajectory and the surface."""
+        r, t = self.results, self.times
+        n_fluid = int(self.fluid.n_atoms)
+        volume = (n_fluid - self._n_film) / self.density
+        bo = dimensionless.bond_number(self.density, self.g, volume, self.sigma)
+        return {"alpha": self.alpha, "mu": self.mu, "g": self.g, "sigma": self.sigma, "density": self.density,
+                "n_fluid": n_fluid, "volume": volume, "bo": bo, "bo_sin_alpha": bo * math.sin(math.radians(self.alpha)),
+                "window": r.window, "frames": int(self.n_frames), "t_first": float(t[0]), "t_last": float(t[-1]),
+                "trail_fraction_start": float(r.trail_fraction[0]), "trail_fraction_last": float(r.trail_fraction[-1]),
+                "film_fraction_last": float(r.film_fraction[-1]), "detect": self._detect,
+                "film_particles": self._n_film,
+                "surface": "flat (the wall's top layer)" if self._surface is None else "local (surface map)"}
+
     def spread_summary(self):
         """The numbers of a run whose drop spread into a film: :meth:`summary_dict`'s keys where they have a
         value (the run's parameters, V, Bo, the film fractions), ``plateau`` with the reason :data:`SPREAD`,
         and no velocity, Ca, Re or footprint."""
         r, t = self.results, self.times
-        n_fluid = int(self.fluid.n_atoms)
-        volume = (n_fluid - self._n_film) / self.density
-        bo = dimensionless.bond_number(self.density, self.g, volume, self.sigma)
         first = int(np.argmax(self._no_drop))
         detail = (f"no fluid column reaches film_height = {self._film:g} h above the wall in "
                   f"{int(self._no_drop.sum())} of {t.size} frames (the first at t = {float(t[first]):g}): the "
                   "drop has spread into a film")
         plateau = {"found": False, "reason": SPREAD, "detail": detail, "velocity": None, "velocity_err": None,
                    "v_max": None}
-        out = {"alpha": self.alpha, "mu": self.mu, "g": self.g, "sigma": self.sigma, "density": self.density,
-               "n_fluid": n_fluid, "volume": volume, "bo": bo, "bo_sin_alpha": bo * math.sin(math.radians(self.alpha)),
-               "window": r.window, "frames": int(self.n_frames), "t_first": float(t[0]), "t_last": float(t[-1]),
-               "plateau": plateau, "outcome": SPREAD, "frames_without_drop": int(self._no_drop.sum()),
-               "spread_from_time": float(t[first]),
-               "thresholds": {"film_height": self._film, "contact_height": self._contact},
-               "units": "model units (h = m = 1, time of the log)",
-               "trail_fraction_start": float(r.trail_fraction[0]), "trail_fraction_last": float(r.trail_fraction[-1]),
-               "film_fraction_last": float(r.film_fraction[-1]), "detect": self._detect,
-               "film_particles": self._n_film,
-               "surface": "flat (the wall's top layer)" if self._surface is None else "local (surface map)",
-               "drop_particles_start": float(r.n_drop[0]), "drop_particles_end": 0.0, "deposit_fraction": None,
-               "travel": None, "deposit_thickness": None}
+        out = self._run_summary()
+        out.update({"plateau": plateau, "outcome": SPREAD, "frames_without_drop": int(self._no_drop.sum()),
+                    "spread_from_time": float(t[first]),
+                    "thresholds": {"film_height": self._film, "contact_height": self._contact},
+                    "units": "model units (h = m = 1, time of the log)",
+                    "drop_particles_start": float(r.n_drop[0]), "drop_particles_end": 0.0, "deposit_fraction": None,
+                    "travel": None, "deposit_thickness": None})
         out.update({k: None for k in ("v", "v_err", "v_com", "v_com_err", "v_mm_s", "v_mm_s_err", "ca", "ca_err",
                                       "re", "re_err", "shape", "shape_last", "footprint", "footprint_last",
                                       "trail_fraction", "film_fraction")})
