@@ -117,9 +117,11 @@ CASES = {
         **STATIONARY, **CALIBRATED}),
     # the contact-angle windows with and without the remedy for the solid-like rest state (docs/model.md
     # section 11: fix langevin at T = 0.003, damping time 10), the same three-stage histories
-    **{f"R2-const-t1-{d}-st2-win{'-noise0.003' if n else ''}-sff0.078": (
-        (2.0, 12.0, 1.0), {"wall": "constant", "slist": sl, **STATIONARY, **CALIBRATED, **({"noise": n} if n else {})})
-       for d, sl in (("up", "0.01 0.03 0.06"), ("down", "0.06 0.03 0.01")) for n in (0, 0.003)},
+    # (seed 4928, the deck's default, and a second seed 17: the spread of the windows between starts)
+    **{f"R2-const-t1-{d}-st2-win{'-noise0.003' if n else ''}{'' if seed == 4928 else f'-seed{seed}'}-sff0.078": (
+        (2.0, 12.0, 1.0), {"wall": "constant", "slist": sl, **STATIONARY, **CALIBRATED, **({"noise": n} if n else {}),
+                           **({} if seed == 4928 else {"seed": seed})})
+       for d, sl in (("up", "0.01 0.03 0.06"), ("down", "0.06 0.03 0.01")) for n in (0, 0.003) for seed in (4928, 17)},
     # the paper's s_ff = 0.05 at Bo = 1 with its slab sigma (0.131)
     "R2-const-t1-up-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP, "sigma": 0.131, **STATIONARY}),
     "R2-const-t1-down-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN, "sigma": 0.131, **STATIONARY}),
@@ -249,7 +251,7 @@ def run_case(name: str, spec=None, table: ResultsTable = TABLE) -> None:
                "hold": variables["hold"], "maxchunks": variables["maxchunks"], "tol": variables["tol"], "stage_end_step": chunks.get(s, ""),
                "mu": variables["mu"], "wall_density": wall_density or 39.2, "wall_mass": wall_mass or 1.0,
                "wall_placement": wall_placement or "lattice",
-               "rhowall": variables.get("rhowall", 39.2), "noise": variables.get("noise", 0.0), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
+               "rhowall": variables.get("rhowall", 39.2), "noise": variables.get("noise", 0.0), "seed": variables.get("seed", 4928), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"
         if status != "ok" and not dump.is_file():
             row["status"] = status
