@@ -52,8 +52,13 @@ def label(row):
             + f" mu={row.get('mu')}")
 
 
-def _fig_note(fig, text):
-    fig.text(0.01, 0.01, text, fontsize=6.5, va="bottom", ha="left", color="0.25")
+def _finish(fig, png, note, bottom=0.07, top=1.0):
+    """The paper's caption in small print at the bottom, the layout above it, the PNG written, the figure closed."""
+    fig.text(0.01, 0.01, note, fontsize=6.5, va="bottom", ha="left", color="0.25")
+    fig.tight_layout(rect=(0, bottom, 1, top))
+    Path(png).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
 
 
 # ----------------------------------------------------------------------------- section 5
@@ -102,11 +107,7 @@ def prewetted(table, ca_png, gamma_png, summary_json, dry=None, min_radius=None)
     ax.set_ylim(bottom=0)
     ax.set_title(f"{Path(table).stem.replace('_', ' ')}: {shown} of {len(rows)} runs at a plateau", fontsize=9)
     ax.legend(fontsize=6)
-    _fig_note(fig, PAPER_PREWETTED)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
-    Path(ca_png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(ca_png, dpi=120)
-    plt.close(fig)
+    _finish(fig, ca_png, PAPER_PREWETTED)
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 4))
     for f in fits:
@@ -140,10 +141,7 @@ def prewetted(table, ca_png, gamma_png, summary_json, dry=None, min_radius=None)
     ax2.set_ylim(bottom=0)
     ax2.set_title(f"{len([r for r in ratios if math.isfinite(r['ratio'])])} pairs of drops", fontsize=9)
     ax2.legend(fontsize=6)
-    _fig_note(fig, PAPER_PREWETTED)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
-    fig.savefig(gamma_png, dpi=120)
-    plt.close(fig)
+    _finish(fig, gamma_png, PAPER_PREWETTED)
     Path(summary_json).write_text(json.dumps({"table": str(table), "dry_table": dry, "gamma_min_radius": min_radius,
                                               "gamma": fits,
                                               "dry_gamma": dry_fits, "velocity_ratios": ratios}, indent=2,
@@ -201,11 +199,7 @@ def rough(table, png, summary_json, walls=None):
         ax.set_title(f"alpha = {alpha:g} deg", fontsize=9)
         ax.legend(fontsize=6)
     fig.suptitle(f"{Path(table).stem.replace('_', ' ')}: {shown} ratios of {len(rows)} runs", fontsize=9)
-    _fig_note(fig, PAPER_ROUGH_TEXT)
-    fig.tight_layout(rect=(0, 0.1, 1, 0.95))
-    Path(png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png, dpi=120)
-    plt.close(fig)
+    _finish(fig, png, PAPER_ROUGH_TEXT, bottom=0.1, top=0.95)
     Path(summary_json).write_text(json.dumps({"table": str(table), "velocity_ratios": ratios}, indent=2,
                                              default=str) + "\n", encoding="utf-8")
     return shown, len(rows)
@@ -258,11 +252,7 @@ def regime(table, png):
     ax.set_ylabel("Re_max = rho v V^(1/3) / mu")
     ax.set_title(f"{Path(table).stem.replace('_', ' ')}: {shown} of {len(rows)} runs with an Re", fontsize=9)
     ax.legend(fontsize=6, loc="best")
-    _fig_note(fig, PAPER_REGIME)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
-    Path(png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png, dpi=120)
-    plt.close(fig)
+    _finish(fig, png, PAPER_REGIME)
     return shown, len(rows)
 
 
