@@ -136,7 +136,7 @@ sizes:
              refblocks: 4, block: 150, onset: 0.25, dalpha: 1.0, alpha_max: 90, restart_every: 3000, every: 150}
       scale_with_radius: {radius: 2.5, vars: {g: -2, ramp: 2, settle: 2, hold: 2, dalpha: -2, onset: 1}}
     sliding:
-      radius: [1.5, 2, 2.5, 3]
+      radius: [1.5, 2, 2.5, 3, 3.5]
       theta0: [80]
       alpha: [90]
       mu: [0.1]

@@ -50,6 +50,7 @@ from __future__ import annotations
 import csv
 import math
 import re
+import textwrap
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -608,10 +609,10 @@ def write_outputs(report, out) -> list:
             ax.set_xlabel("cost (core-seconds at the best measured throughput)")
             ax.set_ylabel("error bound (%)" if relative else f"error bound ({unit})")
             ax.legend(fontsize=6)
-        fig.suptitle(f"{title}: error against cost (star: the calibration's default; dotted: tolerances "
-                     f"{', '.join(_num(t * (100 if relative else 1)) for t in tolerances)}"
-                     f"{' %' if relative else ' ' + unit}; paper's drops R = {PAPER_RADII[0]}-{PAPER_RADII[1]} h)",
-                     fontsize=9)
+        caption = (f"{title}: error against cost (star: the calibration's default; dotted: tolerances "
+                   f"{', '.join(_num(t * (100 if relative else 1)) for t in tolerances)}"
+                   f"{' %' if relative else ' ' + unit}; paper's drops R = {PAPER_RADII[0]}-{PAPER_RADII[1]} h)")
+        fig.suptitle(textwrap.fill(caption, width=int(95 * len(knobs))), fontsize=9)  # one panel: two lines
         fig.tight_layout()
         path = out / "figures" / f"convergence_{quantity}.png"
         fig.savefig(path, dpi=110)
