@@ -249,6 +249,20 @@ def test_summary_of_the_committed_tables():
     assert not land.asymptotic and land.reference == pytest.approx(69.8, abs=0.05)
     sig = report[("sigma_laplace", "R", "s_ff = 0.078")].extrapolation
     assert not sig.asymptotic and sig.reason.startswith("non-monotone")
+    # the inclined size resolution: Ca converges with an order tested by four runs, R = 2 h is > 2x the limit
+    ca = report[("ca_sliding", "R_fixed_bo", "theta0 = 80, alpha = 90, mu = 0.1")]
+    assert ca.series.setting == [2.0, 2.5, 3.0, 3.5]
+    assert ca.extrapolation.asymptotic and ca.extrapolation.order == pytest.approx(3.6, abs=0.05)
+    assert ca.extrapolation.q_inf == pytest.approx(0.0110, abs=2e-4)
+    assert ca.error[0] > 1.2
+    bo = report[("critical_bo_prime", "R_fixed_bo", "theta0 = 80")]
+    assert len(bo.series.q) == 5 and not bo.extrapolation.asymptotic
+    assert max(bo.series.q) - min(bo.series.q) < 0.15
+    # the driver's one-stage landing to R = 5 h: still rising, no order
+    drive = next(s for s in build(REPO / "results") if s.series.family == "theta0_landing, hold 1000 x <= 12"
+                 and s.series.label == "s_sf = 0.06")
+    assert drive.series.setting[-1] == 5.0 and not drive.extrapolation.asymptotic
+    assert drive.series.q[-1] > 72.0
 
 
 def test_figures_entry_point_redraws_without_running(tmp_path, monkeypatch):
