@@ -179,6 +179,10 @@ def test_committed_laptop_table_is_what_the_docs_say():
     # the lines
     for m in ("0.1", "0.03", "0.01", "0.003", "0.001"):
         assert cls[f"mu{m}"] == (INACCURATE, "check-warning") and int(rows[f"mu{m}"]["leak_deep"]) > 0
+    # particle pairing (docs/stability.md): none at mu >= 0.1, more than the 1 % tolerance at mu <= 0.01
+    assert float(rows["dt-f1-ac1"]["paired_max"]) == float(rows["mu0.1"]["paired_max"]) == 0.0
+    assert all(float(rows[f"mu{m}"]["paired_max"]) > 0.01 for m in ("0.01", "0.003", "0.001"))
+    assert float(rows["mu0.001"]["nn_min"]) < 0.5 * 39.2 ** (-1 / 3) < float(rows["dt-f1-ac1"]["nn_min"])
     assert cls["R1"] == (INACCURATE, "check-warning")
     assert all(cls[f"R{r}"] == (STABLE, "-") for r in ("1.25", "1.75", "2"))
     assert cls["S0.8"] == cls["S0.9"] == (INACCURATE, "classifier")
@@ -186,9 +190,9 @@ def test_committed_laptop_table_is_what_the_docs_say():
     assert "time step collapsed at step 63" in rows["S1.2"]["run_time_message"]
     assert cls["cohesion-each-ssf0.06"] == (INACCURATE, "classifier")
     assert cls["cohesion-each-ssf0.01"] == (INACCURATE, "check-warning")
-    assert sum(float(r["core_s"]) for r in rows.values()) == pytest.approx(537, abs=1)
+    assert sum(float(r["core_s"]) for r in rows.values()) == pytest.approx(533, abs=1)
     text = (REPO / "docs" / "stability.md").read_text()
-    assert "56 runs and cost 537 core-seconds" in text
+    assert "56 runs and cost 533 core-seconds" in text
     for fig in ("map_dt", "map_wall", "line_mu", "line_R", "line_S", "line_cohesion"):
         assert f"../results/stability/figures/{fig}_laptop.png" in text
         assert (REPO / "results" / "stability" / "figures" / f"{fig}_laptop.png").is_file()
