@@ -19,11 +19,16 @@ What it adds to ``lmp -in DECK -var ...`` (which stays the way to run one experi
   ``wall_s`` and ``steps_run`` add up every attempt of the run (a killed attempt: from its start to the
   last line of its log), the last one alone is ``wall_s_last_attempt``.
 * **Signals.** SIGTERM/SIGINT stop LAMMPS too (it would otherwise run on as an orphan), exit status 143/130.
+* **Reruns.** Each attempt records its setup (:func:`setup_id`: a hash of the deck, the params and data
+  files and the -var values).  A run folder whose last attempt ran another setup (the workflow reruns a
+  job after its deck or parameters changed) is not resumed from that setup's restart files: everything
+  its attempts left is moved into ``stale.<k>/`` (kept, not deleted) and the run starts from scratch.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import re
@@ -72,6 +77,47 @@ def restarts(workdir: Path, pattern: str | None) -> list:
     return sorted(files, key=step, reverse=True)
 
 
+def setup_id(deck: Path, variables: dict) -> str:
+    """What an attempt ran: a hash of the deck, the -var values and the files that ``params`` and ``data``
+    name.  Attempts with the same id can resume each other's restart files."""
+    h = hashlib.sha256(Path(deck).read_bytes())
+    for name in sorted(variables):
+        value = str(variables[name])
+        h.update(f"\0{name}={value}".encode())
+        if name in ("params", "data") and Path(value).is_file():
+            h.update(Path(value).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def retire_stale(workdir: Path, setup: str, keep=()) -> Path | None:
+    """If the last attempt recorded in ``workdir`` ran another setup, move every file of the folder (but
+    ``keep`` and earlier ``stale.*``) into a new ``stale.<k>/`` and return it; else None.  Attempts recorded
+    without a setup (before setups were recorded) count as this one."""
+    path = workdir / "attempts.jsonl"
+    if not path.is_file():
+        return None
+    last = None
+    for line in path.read_text(encoding="utf-8").splitlines():
+        try:
+            entry = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(entry, dict):
+            last = entry
+    if last is None or last.get("setup") in (None, setup):
+        return None
+    k = 1
+    while (workdir / f"stale.{k}").exists():
+        k += 1
+    dest = workdir / f"stale.{k}"
+    dest.mkdir()
+    for p in sorted(workdir.iterdir()):
+        if p.name in keep or p.name.startswith("stale."):
+            continue
+        os.replace(p, dest / p.name)
+    return dest
+
+
 def run_lammps(args, deck, workdir, variables, restart, attempt):
     """One LAMMPS process; returns (exit status, first and last thermo step, ERROR lines, wall s, log)."""
     variables = dict(variables)
@@ -82,7 +128,8 @@ def run_lammps(args, deck, workdir, variables, restart, attempt):
         log_name = f"log.from{step[-1]}.lammps" if step else f"log.{attempt}.lammps"
     with open(workdir / "attempts.jsonl", "a", encoding="utf-8") as fh:
         fh.write(json.dumps({"attempt": attempt, "start": time.time(), "host": os.uname().nodename,
-                             "restart": restart.name if restart else None, "log": log_name}) + "\n")
+                             "restart": restart.name if restart else None, "log": log_name,
+                             "setup": args.setup}) + "\n")
     # the log is written here, line by line as LAMMPS prints it, not by LAMMPS: LAMMPS buffers its log
     # file, and a run killed by SIGKILL would lose the thermo lines of its last minutes (the analyses
     # need the times of every dumped step)
@@ -207,6 +254,15 @@ def main(argv=None):
             sys.exit(f"error: scene data file {args.data} does not exist")
         variables["data"] = str(args.data.resolve())
     variables.update(dict(args.var))
+
+    # a rerun with another deck, params, scene or -var: the old attempts' files go to stale.<k>/
+    args.setup = setup_id(deck, variables)
+    keep = {"run.log", args.json.name} | {Path(variables[k]).name for k in ("data", "params")
+                                          if k in variables and Path(variables[k]).parent == workdir}
+    stale = retire_stale(workdir, args.setup, keep)
+    if stale is not None:
+        print(f"run_deck: WARNING: the last attempt in {workdir} ran another setup (deck, params, scene or -var "
+              f"changed since); its files are kept in {stale.name}/ and this run starts from scratch", flush=True)
 
     attempts_file = workdir / "attempts.jsonl"
     attempt = sum(1 for _ in open(attempts_file)) + 1 if attempts_file.is_file() else 1
