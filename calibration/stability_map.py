@@ -159,17 +159,20 @@ def classify_point(logs, texts, exit_code, theta, leak, s_sf, expected, paired=N
     verdict = classify_run(logs, exit_code=exit_code, texts=texts, expected_steps=expected,
                            quantity=theta, reference=ref, tolerance=TOLERANCES["theta_tol"] if ref else None)
     if verdict.status != FAILED and leak is not None and leak > TOLERANCES["leak_tol"]:
-        reason = (f"leak: {leak} fluid particle(s) more than {TOLERANCES['leak_depth']:g} h below the top wall atom "
-                  f"in a frame of the dump, more than the tolerance {TOLERANCES['leak_tol']}")
-        reasons = verdict.reasons if verdict.status == INACCURATE else ()
-        verdict = Verdict(INACCURATE, (*reasons, reason), verdict.notes, verdict.last_step)
+        verdict = _inaccurate(verdict, f"leak: {leak} fluid particle(s) more than {TOLERANCES['leak_depth']:g} h below "
+                                       f"the top wall atom in a frame of the dump, more than the tolerance "
+                                       f"{TOLERANCES['leak_tol']}")
     if verdict.status != FAILED and paired is not None and paired > TOLERANCES["paired_tol"]:
-        reason = (f"particle pairing: {100 * paired:.3g} % of the fluid particles have a neighbour closer than "
-                  f"{TOLERANCES['pair_fraction']:g} x the spacing in a frame of the dump, more than the tolerance "
-                  f"{100 * TOLERANCES['paired_tol']:g} %")
-        reasons = verdict.reasons if verdict.status == INACCURATE else ()
-        verdict = Verdict(INACCURATE, (*reasons, reason), verdict.notes, verdict.last_step)
+        verdict = _inaccurate(verdict, f"particle pairing: {100 * paired:.3g} % of the fluid particles have a neighbour "
+                                       f"closer than {TOLERANCES['pair_fraction']:g} x the spacing in a frame of the "
+                                       f"dump, more than the tolerance {100 * TOLERANCES['paired_tol']:g} %")
     return verdict
+
+
+def _inaccurate(verdict: Verdict, reason: str) -> Verdict:
+    """``verdict`` made inaccurate with ``reason`` after the reasons it already had for being inaccurate."""
+    reasons = verdict.reasons if verdict.status == INACCURATE else ()
+    return Verdict(INACCURATE, (*reasons, reason), verdict.notes, verdict.last_step)
 
 
 def dt_range(text: str) -> dict:

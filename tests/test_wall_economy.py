@@ -338,13 +338,18 @@ def test_the_good_error_deck_runs(tmp_path, error_data):
     assert SETUP_RE.search(run.log)
 
 
-@pytest.mark.parametrize("change, message", ERRORS, ids=[m[:40] for _, m in ERRORS])
-def test_errors(tmp_path, error_data, change, message):
+def assert_first_error(tmp_path, error_data, change, message):
+    """The error deck with ``change`` fails, and its first ERROR line holds ``message``."""
     run = run_lammps(error_deck(**change), tmp_path, vars={"data": error_data, "params": include_path("calibrated")},
                      check=False)
     assert run.returncode != 0
     errors = [ln for ln in run.output.splitlines() if ln.startswith("ERROR")]
     assert errors and message in errors[0], errors[:1]
+
+
+@pytest.mark.parametrize("change, message", ERRORS, ids=[m[:40] for _, m in ERRORS])
+def test_errors(tmp_path, error_data, change, message):
+    assert_first_error(tmp_path, error_data, change, message)
 
 
 def test_triclinic_box_is_refused(tmp_path, error_data):
@@ -518,11 +523,7 @@ STORE_ERRORS = [
 
 @pytest.mark.parametrize("change, message", STORE_ERRORS, ids=[m[:40] for _, m in STORE_ERRORS])
 def test_wall_store_errors(tmp_path, error_data, change, message):
-    run = run_lammps(error_deck(**change), tmp_path, vars={"data": error_data, "params": include_path("calibrated")},
-                     check=False)
-    assert run.returncode != 0
-    errors = [ln for ln in run.output.splitlines() if ln.startswith("ERROR")]
-    assert errors and message in errors[0], errors[:1]
+    assert_first_error(tmp_path, error_data, change, message)
 
 
 def test_the_stability_scan_reads_a_wall_store_log():

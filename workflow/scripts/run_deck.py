@@ -77,6 +77,22 @@ def restarts(workdir: Path, pattern: str | None) -> list:
     return sorted(files, key=step, reverse=True)
 
 
+def read_attempts(workdir: Path) -> list:
+    """The entries of ``workdir/attempts.jsonl``, one per attempt (unreadable lines skipped)."""
+    path = workdir / "attempts.jsonl"
+    if not path.is_file():
+        return []
+    out = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        try:
+            entry = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(entry, dict):
+            out.append(entry)
+    return out
+
+
 def setup_id(deck: Path, variables: dict) -> str:
     """What an attempt ran: a hash of the deck, the -var values and the files that ``params`` and ``data``
     name.  Attempts with the same id can resume each other's restart files."""
@@ -93,18 +109,8 @@ def retire_stale(workdir: Path, setup: str, keep=()) -> Path | None:
     """If the last attempt recorded in ``workdir`` ran another setup, move every file of the folder (but
     ``keep`` and earlier ``stale.*``) into a new ``stale.<k>/`` and return it; else None.  Attempts recorded
     without a setup (before setups were recorded) count as this one."""
-    path = workdir / "attempts.jsonl"
-    if not path.is_file():
-        return None
-    last = None
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            entry = json.loads(line)
-        except json.JSONDecodeError:
-            continue
-        if isinstance(entry, dict):
-            last = entry
-    if last is None or last.get("setup") in (None, setup):
+    attempts = read_attempts(workdir)
+    if not attempts or attempts[-1].get("setup") in (None, setup):
         return None
     k = 1
     while (workdir / f"stale.{k}").exists():
@@ -190,16 +196,9 @@ def earlier_attempts(workdir: Path, attempt: int) -> list:
     """The cost of the attempts before ``attempt`` (killed, or resumed from): per attempt its ``wall_s``, from
     its start (attempts.jsonl) to the last line of its log (flushed line by line, so that is about when it
     stopped), and ``steps_run``, between its first and last thermo steps; None where its log is gone."""
-    path = workdir / "attempts.jsonl"
     out = []
-    if not path.is_file():
-        return out
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            entry = json.loads(line)
-        except json.JSONDecodeError:
-            continue
-        if not isinstance(entry, dict) or entry.get("attempt", attempt) >= attempt:
+    for entry in read_attempts(workdir):
+        if entry.get("attempt", attempt) >= attempt:
             continue
         # its log: kept as killed.<attempt>.<log> where a later attempt started from scratch (same name)
         log = next((p for p in (workdir / f"killed.{entry.get('attempt')}.{entry.get('log')}",
@@ -271,7 +270,8 @@ def main(argv=None):
     for restart in candidates:
         if restart is None and (workdir / args.log_name).is_file():
             # an earlier attempt from scratch, killed: keep its log (its cost) before this one overwrites it
-            owners = [c["attempt"] for c in earlier_attempts(workdir, attempt) if c["log"] == args.log_name]
+            owners = [e.get("attempt") for e in read_attempts(workdir)
+                      if e.get("log") == args.log_name and e.get("attempt", attempt) < attempt]
             if owners:
                 os.replace(workdir / args.log_name, workdir / f"killed.{max(owners)}.{args.log_name}")
         returncode, first, last, errors, wall, log_name = run_lammps(args, deck, workdir, variables, restart, attempt)
