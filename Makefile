@@ -6,18 +6,49 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.pfsph-installed
 SOURCES := CMakeLists.txt pyproject.toml $(wildcard lammps-package/*.cpp lammps-package/*.h python/pfsph/*.py python/pfsph/*/*.py inputs/*.lmp)
 
-.PHONY: all install demo test bench campaign figures clean lammps-openmpi test-openmpi test-openmpi-2021
+# The locked Python environment (requirements/README.md): one lock per Python that it holds for,
+# Debian 12's 3.11 and Debian 13's 3.13, with the hash of every file; `make lock` makes them anew.
+LOCK_PYTHONS := 3.11 3.13
+PYVER     := $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null)
+LOCK      := requirements/lock-py$(PYVER).txt
+BOOTSTRAP := requirements/bootstrap-py$(PYVER).txt
+PIP_INSTALL := $(PY) -m pip install --quiet --disable-pip-version-check
+UV_VERSION := 0.13.8
+UV        := build/uv/bin/uv
+
+.PHONY: all install demo test bench campaign figures clean lock lammps-openmpi test-openmpi test-openmpi-2021
 
 all: install
 
 $(VENV)/bin/python:
+	@[ -f "$(LOCK)" ] || { echo "pfsph: no lock for Python '$(PYVER)' ($(PYTHON)): requirements/ holds $(LOCK_PYTHONS); run make PYTHON=python3.11 (or python3.13), or add the version to LOCK_PYTHONS and run make lock" >&2; exit 1; }
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
 
-$(STAMP): $(VENV)/bin/python $(SOURCES)
-	$(PY) -m pip install --quiet "scikit-build-core>=0.10" "lammps==2025.7.22.4.0" mpich pytest
-	$(PY) -m pip install --quiet --no-build-isolation ".[test,campaign]"  # campaign: snakemake==9.27.1, snakemake-executor-plugin-slurm==2.8.0 (pyproject.toml)
+# 1. pip, setuptools and wheel of the lock; 2. the whole lock, its source archives built in .venv
+# by those (--no-build-isolation), every file checked against its hash; 3. pfsph itself, built
+# against the lock's LAMMPS wheel, fetching nothing more (--no-deps); 4. pip check.
+$(STAMP): $(VENV)/bin/python $(LOCK) $(BOOTSTRAP) $(SOURCES)
+	$(PIP_INSTALL) --require-hashes -r $(BOOTSTRAP)
+	$(PIP_INSTALL) --require-hashes --no-build-isolation -r $(LOCK)
+	$(PIP_INSTALL) --no-build-isolation --no-deps .
+	$(PY) -m pip check
 	touch $(STAMP)
+
+# Regenerate the locks from pyproject.toml (dependencies, extras test and campaign) and
+# requirements/build.in (the build requirements and the installers), with uv's resolver.
+$(UV):
+	$(PYTHON) -m venv build/uv
+	build/uv/bin/python -m pip install --quiet --disable-pip-version-check "uv==$(UV_VERSION)"
+
+lock: $(UV)
+	for v in $(LOCK_PYTHONS); do \
+	  $(UV) pip compile --quiet --generate-hashes --python-version $$v --python-platform linux \
+	    --custom-compile-command "make lock  (Python $$v, Linux)" --extra test --extra campaign \
+	    pyproject.toml requirements/build.in -o requirements/lock-py$$v.txt && \
+	  $(UV) pip compile --quiet --generate-hashes --python-version $$v --python-platform linux \
+	    --custom-compile-command "make lock  (Python $$v, Linux: the installers of lock-py$$v.txt)" -c requirements/lock-py$$v.txt \
+	    requirements/bootstrap.in -o requirements/bootstrap-py$$v.txt || exit 1; \
+	done
 
 install: $(STAMP)
 
