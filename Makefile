@@ -56,7 +56,7 @@ demo: install
 	$(VENV)/bin/pfsph demo
 
 test: install
-	$(PY) -m pytest -q tests
+	$(PY) -m pytest -q --durations=25 tests
 
 bench: install
 	$(VENV)/bin/pfsph bench
