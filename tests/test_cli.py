@@ -277,9 +277,11 @@ def test_demo_and_bench_take_their_own_options(capsys, argv, code, text):
 
 def test_bench_runs_its_deck(tmp_path, capsys):
     out = tmp_path / "bench.json"
+    # the models table alone: the default tables add the wall-share table (pfsph.bench_wall, about
+    # 15 min of the paper's drops; tests/test_wall_economy.py tests its driver)
     code, text, _ = run(["bench", "--cells", "4", "--steps", "20", "--ranks", "1", "--repeats", "1",
-                         "--json", str(out)], capsys)
-    assert code == 0 and "| mdpd | 1 |" in text
+                         "--tables", "models", "--json", str(out)], capsys)
+    assert code == 0 and "| mdpd | 1 |" in text and "the wall's share" not in text
     rows = json.loads(out.read_text())["runs"]
     assert [r["model"] for r in rows] == ["pfsph", "sph/taitwater/morris", "mdpd"]
     assert all(r["atoms"] == 4 * 4**3 and r["steps"] == 20 for r in rows)
