@@ -21,6 +21,7 @@ UV        := build/uv/bin/uv
 all: install
 
 $(VENV)/bin/python:
+	@[ -n "$(PYVER)" ] || { echo "pfsph: cannot run PYTHON='$(PYTHON)': name a Python 3.11 or 3.13, e.g. make PYTHON=python3.11" >&2; exit 1; }
 	@[ -f "$(LOCK)" ] || { echo "pfsph: no lock for Python '$(PYVER)' ($(PYTHON)): requirements/ holds $(LOCK_PYTHONS); run make PYTHON=python3.11 (or python3.13), or add the version to LOCK_PYTHONS and run make lock" >&2; exit 1; }
 	$(PYTHON) -m venv $(VENV)
 
