@@ -41,14 +41,14 @@ $(UV):
 	$(PYTHON) -m venv build/uv
 	build/uv/bin/python -m pip install --quiet --disable-pip-version-check "uv==$(UV_VERSION)"
 
+UV_COMPILE = $(UV) pip compile --quiet --generate-hashes --python-version $$v --python-platform linux
+
 lock: $(UV)
 	for v in $(LOCK_PYTHONS); do \
-	  $(UV) pip compile --quiet --generate-hashes --python-version $$v --python-platform linux \
-	    --custom-compile-command "make lock  (Python $$v, Linux)" --extra test --extra campaign \
-	    pyproject.toml requirements/build.in -o requirements/lock-py$$v.txt && \
-	  $(UV) pip compile --quiet --generate-hashes --python-version $$v --python-platform linux \
-	    --custom-compile-command "make lock  (Python $$v, Linux: the installers of lock-py$$v.txt)" -c requirements/lock-py$$v.txt \
-	    requirements/bootstrap.in -o requirements/bootstrap-py$$v.txt || exit 1; \
+	  $(UV_COMPILE) --custom-compile-command "make lock  (Python $$v, Linux)" \
+	    --extra test --extra campaign pyproject.toml requirements/build.in -o requirements/lock-py$$v.txt && \
+	  $(UV_COMPILE) --custom-compile-command "make lock  (Python $$v, Linux: the installers of lock-py$$v.txt)" \
+	    -c requirements/lock-py$$v.txt requirements/bootstrap.in -o requirements/bootstrap-py$$v.txt || exit 1; \
 	done
 
 install: $(STAMP)
