@@ -25,6 +25,7 @@
 
 #include "fix_pfsph_density.h"
 #include "pair_pfsph.h"
+#include "pfsph_citation.h"
 #include "pfsph_lammps_compat.h"
 
 #include "atom.h"
@@ -75,6 +76,7 @@ FixPfsphCheck::FixPfsphCheck(LAMMPS *lmp, int narg, char **arg) :
     ztop(-INF), nbinx(0), nbiny(0), binx(0.0), biny(0.0), dt_min(0.0), dt_factor(0.0),
     dt_first(0.0), dt_low(false), dt_fix(nullptr), last_depth(0.0)
 {
+  PFSPH::cite(lmp);    // the papers of the model (pfsph_citation.h)
   for (int d = 0; d < NDETECTORS; d++) {
     enabled[d] = false;
     last_count[d] = warned_count[d] = 0;

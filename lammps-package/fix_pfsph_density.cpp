@@ -17,6 +17,7 @@
 #include "fix_pfsph_density.h"
 
 #include "pair_pfsph.h"
+#include "pfsph_citation.h"
 #include "pfsph_lammps_compat.h"
 #include "pfsph_pair_loops.h"
 
@@ -69,6 +70,7 @@ FixPfsphDensity::FixPfsphDensity(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), fields(nullptr), inv_rho(nullptr), p_rho2(nullptr), nmax(0), h(0.0), constant_group(-1),
     constant_groupbit(0), constant_rho(0.0), list(nullptr), list_owner(nullptr)
 {
+  PFSPH::cite(lmp);    // the papers of the model (pfsph_citation.h)
   if (narg < 5) PFSPH::missing_args(FLERR, "fix pfsph/density", error);
   if (strcmp(arg[3], "eos") != 0)
     error->all(FLERR, "Fix pfsph/density expects 'eos vdw ...' or 'eos linear ...', not '{}'",

@@ -22,6 +22,7 @@
 
 #include "fix_pfsph_density.h"
 #include "pair_pfsph.h"
+#include "pfsph_citation.h"
 #include "pfsph_lammps_compat.h"
 
 #include "atom.h"
@@ -47,6 +48,7 @@ FixPfsphDt::FixPfsphDt(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), c_velocity(0.25), c_acceleration(0.25), c_viscous(1.0), c_acoustic(0.25),
     dtmax(0.0), h(0.0), mu_max(0.0), bound_by(0), density(nullptr), pfsph_pair(nullptr)
 {
+  PFSPH::cite(lmp);    // the papers of the model (pfsph_citation.h)
   int iarg = 3;
   while (iarg < narg) {
     if (iarg + 2 > narg) error->all(FLERR, "Fix pfsph/dt keyword '{}' needs a value", arg[iarg]);

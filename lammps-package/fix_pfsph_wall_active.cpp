@@ -67,6 +67,7 @@
 
 #include "fix_pfsph_density.h"
 #include "pair_pfsph.h"
+#include "pfsph_citation.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -136,6 +137,7 @@ FixPfsphWallActive::FixPfsphWallActive(LAMMPS *lmp, int narg, char **arg) :
     wall_cell(nullptr), nmax(0), store(false), keep_name(nullptr), keep_groupbit(0),
     slot(0), nstored_all(0), nstored_peak(0), setup_since_run(false)
 {
+  PFSPH::cite(lmp);    // the papers of the model (pfsph_citation.h)
   for (int d = 0; d < 3; d++) {
     ncell[d] = 1;
     cell_lo[d] = cell_inv[d] = grid_prd[d] = 0.0;

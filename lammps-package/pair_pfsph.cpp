@@ -26,6 +26,7 @@
 #include "pair_pfsph.h"
 
 #include "fix_pfsph_density.h"
+#include "pfsph_citation.h"
 #include "pfsph_lammps_compat.h"
 #include "pfsph_pair_loops.h"
 
@@ -56,6 +57,7 @@ PairPfsph::PairPfsph(LAMMPS *lmp) :
     coh_f2(DEFAULT_F2), cohesion(SHARED), s(nullptr), mu(nullptr), coh1(nullptr), coh2(nullptr),
     rep_f0(nullptr), rep_rc(nullptr), rep_inv(nullptr), density(nullptr)
 {
+  PFSPH::cite(lmp);    // the papers of the model (pfsph_citation.h)
   single_enable = 1;
   restartinfo = 1;
   writedata = 1;
