@@ -115,23 +115,6 @@ def _resume_order(path: Path) -> int:
     return int(m.group(1)) if m else 0
 
 
-def _last_thermo(text: str) -> tuple:
-    """Last ``(step, time)`` of a log's thermo lines (Step and Time columns), or (None, None)."""
-    keys, last = None, (None, None)
-    for line in text.splitlines():
-        tokens = line.split()
-        if tokens[:1] == ["Step"]:
-            keys = tokens if "Time" in tokens else None
-            continue
-        if keys is None or len(tokens) != len(keys):
-            continue
-        try:
-            last = (int(float(tokens[keys.index("Step")])), float(tokens[keys.index("Time")]))
-        except ValueError:
-            keys = None
-    return last
-
-
 def write_frames(path: Path, name: str, rows: list) -> None:
     """Put the frame rows of run ``name`` into the frames table ``path`` (CSV), replacing any it had."""
     path = Path(path)
@@ -168,6 +151,7 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, f
     """
     from pfsph.analysis.film_stability import analyze_run
     from pfsph.dumpio import data_atom_count
+    from pfsph.lammps_log import last_step_time
     from pfsph.run import LammpsRunError, run_deck
 
     spec = SIZES[size]
@@ -208,7 +192,7 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, f
     logs = sorted(work.glob("log*.lammps"), key=_resume_order)  # the first run's, then each resume's
     dumps = sorted((d for d in work.glob("film*.dump") if not d.name.endswith(".joined.dump")), key=_resume_order)
     text = "\n".join(q.read_text(errors="replace") for q in logs)
-    step, time_end = _last_thermo(text)
+    step, time_end = last_step_time(text)
     done = re.findall(r"^FILM DONE at step (\d+) time ([-+0-9.eE]+)", text, flags=re.M)
     if done:  # fix halt ends a run between two thermo lines
         step, time_end = int(done[-1][0]), float(done[-1][1])

@@ -50,7 +50,7 @@ import numpy as np
 
 from pfsph import scene
 from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
-from pfsph.dumpio import read_log
+from pfsph.lammps_log import loop_summaries, read_thermo
 
 ROOT = CampaignPaths.beside(__file__).root
 PATHS = CampaignPaths(root=ROOT, name="roughness")  # results/roughness/; runs under runs/roughness/
@@ -78,7 +78,6 @@ SLIDES = [("paperg", "full", "no"), ("paperg", "reduced", "no"), ("paperg", "two
 READ_RESTART = """read_restart ${f}
 write_dump all custom ${out} id type x y z vx vy vz modify format float %.17g sort id
 """
-LOOP_RE = re.compile(r"^Loop time of (\S+) on \d+ procs for (\d+) steps", re.M)
 DONE_RE = re.compile(r"^SLIDING DONE at step (\d+) time (\S+): x_cm = (\S+) h", re.M)
 
 
@@ -140,9 +139,9 @@ def slide(case: str, which: str, economy: str) -> tuple[dict, dict]:
         run_deck(_write(work / "read.lmp", READ_RESTART), work, params=None, log_name="log.read",
                  variables={"f": f"slide.{step}.restart", "out": f"state.{step}.txt"})
     log_text = (work / "log.lammps").read_text()
-    loops = LOOP_RE.findall(log_text)
-    loop_s = sum(float(s) for s, _ in loops)
-    steps = sum(int(n) for _, n in loops)
+    loops = loop_summaries(log_text)
+    loop_s = sum(loop.seconds for loop in loops)
+    steps = sum(loop.steps for loop in loops)
     done = DONE_RE.search(log_text)
     thermo = _track(work / "log.lammps")
     row = {"name": name, "kind": "run", "case": case, "wall_kind": which,
@@ -221,7 +220,7 @@ def _write(path: Path, text: str) -> Path:
 def _track(log: Path) -> dict:
     """Step, centre-of-mass x and height of every thermo line of the run, in order."""
     step, xc, zc = [], [], []
-    for run in read_log(log):
+    for run in read_thermo(log):
         if "v_xc" in run:
             step.append(run["Step"])
             xc.append(run["v_xc"])

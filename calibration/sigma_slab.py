@@ -51,7 +51,7 @@ def case(name: str) -> tuple:
 
 
 def run_case(name: str) -> None:
-    from pfsph.dumpio import read_log
+    from pfsph.lammps_log import read_thermo
     from pfsph.run import run_deck
 
     cohesion, s, steps, setup = case(name)
@@ -69,7 +69,7 @@ def run_case(name: str) -> None:
             row["status"] = f"failed: {exc}"
     row["wall_s"] = t.seconds
     if row["status"] == "ok":
-        th = read_log(work / "log.lammps")[-1]
+        th = read_thermo(work / "log.lammps")[-1]
         half = len(th["Step"]) // 2
         sig = th["v_sigma"][half:]
         row.update(particles=int(th["Atoms"][0]), sigma=float(np.mean(sig)), sigma_std=float(np.std(sig)),

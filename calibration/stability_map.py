@@ -62,8 +62,8 @@ from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores  # noqa: E4
 from pfsph.dumpio import data_atom_count  # noqa: E402
 from pfsph.errors import UsageError  # noqa: E402
 from pfsph.run import LammpsRunError  # noqa: E402
-from pfsph.stability import (DECK_WARNINGS, FAILED, INACCURATE, STABLE, Verdict, classify_run, scan_log,  # noqa: E402
-                             scan_log_text)
+from pfsph.lammps_log import scan_log, scan_log_text  # noqa: E402
+from pfsph.stability import DECK_WARNINGS, FAILED, INACCURATE, STABLE, Verdict, classify_run  # noqa: E402
 
 ROOT = CampaignPaths.beside(__file__).root
 PATHS = CampaignPaths(root=ROOT, name="stability")  # results/stability/; runs under runs/stability/

@@ -2,14 +2,14 @@
 
 import pytest
 
-from pfsph import bench
+from pfsph import bench, timing
 
 
 def test_rounds_rotate_so_no_model_always_runs_first():
     keys = [("pfsph", 1), ("mdpd", 1), ("pfsph", 2)]
-    firsts = {bench.rounds_order(keys, k)[0] for k in range(3)}
+    firsts = {timing.rounds_order(keys, k)[0] for k in range(3)}
     assert firsts == set(keys)
-    assert sorted(bench.rounds_order(keys, 4)) == sorted(keys)
+    assert sorted(timing.rounds_order(keys, 4)) == sorted(keys)
 
 
 def test_ratios_come_from_runs_measured_side_by_side():
@@ -31,7 +31,7 @@ def test_speedup_between_rank_counts():
 
 
 def test_machine_names_the_cpu():
-    info = bench.machine()
+    info = timing.machine()
     assert info["cores"] >= 1 and info["cpu"]
 
 

@@ -90,12 +90,12 @@ def sessile_calibrated(tmp_path_factory):
 
 @pytest.mark.parametrize("s_ff", sorted(SIGMA_BANDS))
 def test_sigma_in_calibrated_band(tmp_path, s_ff):
-    from pfsph.dumpio import read_log
+    from pfsph.lammps_log import read_thermo
     from pfsph.run import run_deck
 
     run_deck(INPUTS / "surface_tension_slab.lmp", tmp_path, timeout=200,
              variables={"cells": 7, "steps": 3000, "every": 100, "s": s_ff})
-    thermo = read_log(tmp_path / "log.lammps")[-1]
+    thermo = read_thermo(tmp_path / "log.lammps")[-1]
     sigma = float(np.mean(thermo["v_sigma"][-11:]))  # last 1000 steps
     lo, hi = SIGMA_BANDS[s_ff]
     assert lo <= sigma <= hi, f"slab sigma = {sigma:.3f} at s_ff = {s_ff} left its calibrated band ({lo}, {hi})"

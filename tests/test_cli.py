@@ -5,13 +5,13 @@ import inspect
 import json
 import sys
 
-import numpy as np
 import pytest
 
-from pfsph import campaign, cli, dumpio, params, run as runmod, scene
+from pfsph import campaign, cli, decks, dumpio, params, run as runmod, scene
 from pfsph.analysis import contact_angle as ca
 from pfsph.analysis import synthetic
 from pfsph.errors import MissingFileError, PfsphError
+from pfsph.options import fill_library_defaults, library_default
 
 
 def run(argv, capsys):
@@ -186,7 +186,7 @@ def test_defaults_come_from_the_library_signatures():
     assert len(fed) > 30
     for cmd, action in fed:
         assert action.default is None, (cmd, action.dest)
-        cli.library_default(action.feeds)  # raises TypeError where the parameter was renamed
+        library_default(action.feeds)  # raises TypeError where the parameter was renamed
 
 
 def test_placement_default_is_the_librarys(tmp_path, capsys):
@@ -203,7 +203,7 @@ def test_placement_default_is_the_librarys(tmp_path, capsys):
 
 def test_analysis_defaults_are_filled_from_the_library():
     args = cli.build_parser().parse_args(["analyze", "film", "x.dump"])
-    cli._fill_library_defaults(args)
+    fill_library_defaults(args)
     from pfsph.analysis.film import FilmAnalysis
 
     sig = inspect.signature(FilmAnalysis).parameters
@@ -236,7 +236,7 @@ def test_a_bug_keeps_its_traceback(monkeypatch, capsys):
 def test_missing_files_are_package_errors(tmp_path, capsys):
     assert issubclass(MissingFileError, PfsphError) and issubclass(MissingFileError, FileNotFoundError)
     with pytest.raises(MissingFileError, match="no_such_deck.lmp"):
-        runmod.find_deck("no_such_deck.lmp")
+        decks.find_deck("no_such_deck.lmp")
     with pytest.raises(MissingFileError, match="does not exist"):
         runmod.run_deck(tmp_path / "missing.lmp", tmp_path)
     code, _, err = run(["scene", "flat-wall", "--box", "4", "4", "--out", str(tmp_path / "no" / "f.data")], capsys)

@@ -31,7 +31,8 @@ from pfsph import scene
 from pfsph.analysis import critical
 from pfsph.analysis.critical import detect_onset, keep_last_segment, read_onsets, read_track
 from pfsph.errors import LogError, MissingFileError, ParameterError
-from pfsph.run import LammpsRunError, find_deck, run_deck
+from pfsph.run import LammpsRunError, run_deck
+from pfsph.decks import find_deck
 
 BLOCK = 150
 

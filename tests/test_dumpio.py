@@ -11,6 +11,7 @@ import pytest
 
 from pfsph import dumpio, scene
 from pfsph.errors import DumpError, LogError
+from pfsph.lammps_log import read_thermo
 
 N_ATOMS = 40
 HEADER = 9  # lines of a frame header
@@ -89,7 +90,7 @@ def test_missing_empty_and_foreign_files(tmp_path):
     with pytest.raises(DumpError, match="not a LAMMPS text dump"):
         dumpio.open_dump(tmp_path / "junk.dump")
     with pytest.raises(LogError, match="does not exist"):
-        dumpio.read_log(tmp_path / "nope.log")
+        read_thermo(tmp_path / "nope.log")
 
 
 def test_read_data_round_trip_and_errors(tmp_path):

@@ -205,9 +205,9 @@ def test_deck_resumes_from_a_restart_and_refuses_bad_input(tmp_path):
         assert message in (tmp_path / "bad" / "log.bad").read_text()
 
 
-def test_log_times_read_past_the_leak_warnings(tmp_path):
+def test_step_times_read_past_the_leak_warnings(tmp_path):
     """fix pfsph/check prints its leak warnings between thermo lines; the frame times go on after them."""
-    from pfsph.analysis.sliding import log_times
+    from pfsph.lammps_log import step_times
 
     log = tmp_path / "log.lammps"
     log.write_text("   Step          Time            Dt     \n"
@@ -217,4 +217,4 @@ def test_log_times_read_past_the_leak_warnings(tmp_path):
                    "       200   10.0           0.05\n"
                    "       300   15.0           0.05\n"
                    "Loop time of 1.0 on 1 procs for 300 steps with 10 atoms\n")
-    np.testing.assert_allclose(log_times(log, [0, 100, 200, 300]), [0.0, 5.0, 10.0, 15.0])
+    np.testing.assert_allclose(step_times(log, [0, 100, 200, 300]), [0.0, 5.0, 10.0, 15.0])

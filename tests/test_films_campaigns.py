@@ -160,7 +160,7 @@ def _bad(campaign, change):
     ("prewetted", lambda c: c["sizes"]["smoke"]["grid"].append({"wall": "paper", "name": "a_b", "s_sf": [0.05]}),
      "name 'a_b' must be letters, digits, dots and dashes"),
     ("prewetted", lambda c: c["sizes"]["smoke"]["grid"].append({"wall": "paper", "s_sf": [0]}), "s_sf must be > 0"),
-    ("prewetted", lambda c: c["sizes"]["smoke"].update(alpha=[95]), "alpha must be <= 90"),
+    ("prewetted", lambda c: c["sizes"]["smoke"].update(alpha=[95]), r"alpha must lie in \[0, 90\]"),
     ("prewetted", lambda c: c["sizes"]["smoke"].update(mu=[0]), "viscosity mu must be > 0"),
     ("rough", lambda c: c["walls"]["zeta0.5"]["scene"].update(roughness=2), "roughness is no option of pfsph scene"),
     ("rough", lambda c: c["walls"]["zeta0.5"]["scene"].update(box=[4, 4]), "scene option 'box' is set by the size"),

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pfsph import params, roughness, scene
+from pfsph import decks, params, roughness, scene
 from pfsph.dumpio import read_data
 from pfsph.errors import DumpError, ParameterError
 
@@ -155,14 +155,14 @@ def test_relaxation_deck_sets_the_variables_of_the_inputs_deck(tmp_path):
     assert _deck_variables(deck) == {
         "data_in": "bulk.data", "data_out": "relaxed.data", "mu": "0.5", "v_stop": "0.0002",
         "max_steps": "300", "check_every": "50", "dt0": "0.002", "mass": "1.5", "rho0": "30",
-        "params": str(params.include_path("calibrated").resolve())}
+        "params": str(decks.include_path("calibrated").resolve())}
     include = re.search(r"^include\s+(\S+)$", deck, flags=re.M)
     included = Path(include.group(1))
     assert included.is_absolute() and included.name == "relax_random_fluid.lmp"
     text = included.read_text()
     # every variable the wrapper sets is one the deck (or its model-set include) defines; the deck uses its own
     own = _deck_variables(text)
-    model_set = _deck_variables(params.include_path("calibrated").read_text())
+    model_set = _deck_variables(decks.include_path("calibrated").read_text())
     assert set(_deck_variables(deck)) <= set(own) | set(model_set)
     for name in set(own) | {"rho0", "cohesion"}:
         assert "${" + name + "}" in text

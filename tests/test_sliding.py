@@ -31,8 +31,10 @@ from pfsph import dumpio, scene
 from pfsph.analysis import sliding, synthetic
 from pfsph.analysis.kinematics import velocity_plateau
 from pfsph.errors import ParameterError
+from pfsph.lammps_log import step_times
 from pfsph.params import spacing
-from pfsph.run import LammpsRunError, find_deck, run_deck
+from pfsph.run import LammpsRunError, run_deck
+from pfsph.decks import find_deck
 
 DECK = find_deck("sliding_drop.lmp")
 
@@ -201,7 +203,7 @@ def test_join_dumps_and_logs_of_a_resumed_run(tmp_path):
     log_b = "Step Time\n200 8.5\n300 13.0\n400 17.0\n"
     for name, body in (("log.a", log_a), ("log.b", log_b)):
         (tmp_path / name).write_text(f"LAMMPS (22 Jul 2025)\n{body}Loop time of 1 on 1 procs for 1 steps\n")
-    np.testing.assert_allclose(sliding.log_times([tmp_path / "log.a", tmp_path / "log.b"], [0, 150, 400]),
+    np.testing.assert_allclose(step_times([tmp_path / "log.a", tmp_path / "log.b"], [0, 150, 400]),
                                [0.0, 6.25, 17.0])
 
 

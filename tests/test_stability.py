@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pfsph.stability import FAILED, INACCURATE, NOT_STATIONARY, STABLE, classify_run, scan_log_text
+from pfsph.lammps_log import scan_log_text
+from pfsph.stability import FAILED, INACCURATE, NOT_STATIONARY, STABLE, classify_run
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -198,11 +199,11 @@ def test_resumed_run_reads_completeness_from_its_last_log(tmp_path):
 
 def test_thermo_reader_cannot_see_what_the_classifier_needs(tmp_path):
     """Why pfsph.stability scans the text: the toolkit's thermo reader drops NaN rows and unfinished runs."""
-    from pfsph.dumpio import read_log
+    from pfsph.lammps_log import read_thermo
 
     path = tmp_path / "log.lammps"
     path.write_text(log([row(0), row(200, kin="nan"), row(300)], [row(300), row(400), None], total=False))
-    runs = read_log(path)
+    runs = read_thermo(path)
     assert len(runs) == 1  # the unfinished second run is not there
     assert list(runs[0]["Step"]) == [0, 300]  # the NaN row is not there either
     assert np.all(np.isfinite(runs[0]["KinEng"]))

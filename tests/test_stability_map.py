@@ -22,7 +22,8 @@ import pytest
 from conftest import REPO
 
 from pfsph.campaign import ResultsTable
-from pfsph.stability import FAILED, INACCURATE, STABLE, scan_log
+from pfsph.lammps_log import scan_log
+from pfsph.stability import FAILED, INACCURATE, STABLE
 
 
 def _driver():

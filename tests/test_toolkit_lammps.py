@@ -19,10 +19,11 @@ import pytest
 
 from conftest import REPO, VENV_BIN, parse_thermo
 
-from pfsph import params, scene
+from pfsph import decks, scene
 from pfsph.analysis.surface_tension import SurfaceTension
 from pfsph.dumpio import STRESS_COLUMNS, open_dump, read_data
-from pfsph.run import find_deck, run_deck
+from pfsph.run import run_deck
+from pfsph.decks import find_deck
 
 
 def test_relaxation_deck_runs_and_damps(tmp_path):
@@ -45,7 +46,7 @@ def test_relaxation_deck_is_the_inputs_deck(tmp_path):
     (tmp_path / "in.relax").write_text(scene.relaxation_deck("random.data", "wrapped.data", **settings))
     run_deck(tmp_path / "in.relax", tmp_path, timeout=300, log_name="log.wrapped")
     alone = {"data_in": "random.data", "data_out": "alone.data", "mu": 0.8, "max_steps": 100,
-             "check_every": 50, "v_stop": 1e-9, "params": params.include_path("calibrated").resolve()}
+             "check_every": 50, "v_stop": 1e-9, "params": decks.include_path("calibrated").resolve()}
     run_deck(find_deck("relax_random_fluid.lmp"), tmp_path, variables=alone, timeout=300, log_name="log.alone")
     wrapped, by_itself = read_data(tmp_path / "wrapped.data"), read_data(tmp_path / "alone.data")
     np.testing.assert_array_equal(wrapped.positions, by_itself.positions)

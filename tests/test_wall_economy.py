@@ -46,8 +46,7 @@ import pytest
 from conftest import read_dump, run_lammps, step0_deck
 
 from pfsph import scene
-from pfsph.params import include_path
-from pfsph.run import find_deck
+from pfsph.decks import find_deck, include_path
 
 DECK = find_deck("sliding_drop.lmp")
 TOL_TRAJECTORY = 1e-10
@@ -528,7 +527,7 @@ def test_wall_store_errors(tmp_path, error_data, change, message):
 
 def test_the_stability_scan_reads_a_wall_store_log():
     """With the store the Atoms column counts held atoms: its falls are no lost atoms there."""
-    from pfsph.stability import scan_log_text
+    from pfsph.lammps_log import scan_log_text
 
     table = ("   Step          Time          Atoms   \n         0   0   17365\n        50   1.0   4384\n"
              "Loop time of 1.0 on 1 procs for 50 steps with 17365 atoms\n")

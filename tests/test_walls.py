@@ -28,10 +28,11 @@ from scipy.spatial import cKDTree
 
 from conftest import read_dump, run_lammps, step0_deck
 
-from pfsph import cli, dumpio, params, scene
+from pfsph import cli, params, scene
 from pfsph.errors import ParameterError
-from pfsph.params import include_path
-from pfsph.run import find_deck, run_deck
+from pfsph.lammps_log import read_thermo
+from pfsph.decks import find_deck, include_path
+from pfsph.run import run_deck
 from pfsph.scene.walls import AMORPHOUS_MIN_DISTANCE, WALL_DEPTH, column_grid
 
 TOL_FORCES = 1e-12
@@ -455,7 +456,7 @@ def slide_velocity(folder, wall, extra=()):
     scene.place_droplet(wall, scene.droplet(radius=1.5), gap=0.0).write(folder / "drop.data")
     run = run_deck(find_deck("sliding_drop.lmp"), folder, {"data": "drop.data", **ROUGH_SLIDE, **dict(extra)},
                    timeout=300)
-    slide = dumpio.read_log(run.log)[-1]
+    slide = read_thermo(run.log)[-1]
     assert slide["Step"][-1] == sum(ROUGH_SLIDE[k] for k in ("eq", "land", "settle", "hold", "tilt", "steps"))
     return float(np.mean(slide["v_vxc"][len(slide["v_vxc"]) // 2:]))
 

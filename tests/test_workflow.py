@@ -153,8 +153,9 @@ def test_unknown_size_is_an_error(tmp_path):
 
 
 @pytest.mark.parametrize("campaign, key, value, message", [
-    ("sliding", "alpha", [-10], "alpha must be > 0"),
-    ("sliding", "alpha", [95], "alpha must be <= 90"),
+    ("sliding", "alpha", [-10], r"alpha must lie in \[0, 90\]"),
+    ("sliding", "alpha", [95], r"alpha must lie in \[0, 90\]"),
+    ("sliding", "alpha", ["steep"], "alpha must be a number"),
     ("critical", "theta0", [40], "no calibrated s_sf for theta0 = 40"),
     ("sliding", "mu", [0], "mu must be > 0"),
     ("critical", "radius", [-1], "radius must be > 0"),

@@ -40,17 +40,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
-import re
 import statistics
 import sys
 import tempfile
 from pathlib import Path
 
 from .errors import LogError
-from .params import NUMBER_DENSITY, include_path
-from .run import find_deck, run_deck
+from .lammps_log import lammps_version, loop_summary, memory_per_rank
+from .params import NUMBER_DENSITY
+from .decks import find_deck, include_path
+from .run import run_deck
+from .timing import machine, rounds_order
 
 FCC_ATOMS_PER_CELL = 4
 DECK = "bench_throughput.lmp"
@@ -62,8 +62,6 @@ MODELS = {
     "mdpd": "mdpd",
 }
 
-LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-MEMORY_RE = re.compile(r"Per MPI rank memory allocation \(min/avg/max\) = [0-9.eE+-]+ \| ([0-9.eE+-]+) \|")
 #: the tables the benchmark can print
 TABLES = ("models", "hybrid", "sizes", "wall")
 #: MPI ranks x OpenMP threads of the hybrid table
@@ -75,9 +73,6 @@ TARGET_RATE_2_CORES = 1.0e6
 TARGET_RATIO_TAITWATER = 2.0
 TARGET_SPEEDUP = 1.8
 TARGET_SIZE_SPREAD = 1.3
-VERSION_RE = re.compile(r"^LAMMPS \((.+?)\)", re.M)
-#: vector instruction sets worth naming in a throughput report
-VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl")
 
 
 def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path, threads: int = 0) -> dict:
@@ -94,14 +89,14 @@ def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path, thr
                    variables={"model": MODELS[model], "cells": cells, "steps": steps,
                               "params": include_path("paper")},
                    extra_args=extra_args, extra_env=extra_env)
-    match = LOOP_RE.search(run.output)
-    if match is None:
-        raise LogError(f"benchmark run of {model} on {ranks} ranks printed no 'Loop time' line")
-    seconds, _, nsteps, natoms = (float(g) for g in match.groups())
-    version = VERSION_RE.search(run.output)
-    memory = MEMORY_RE.search(run.output)
+    try:
+        loop = loop_summary(run.output)
+    except LogError as exc:
+        raise LogError(f"benchmark run of {model} on {ranks} ranks: {exc}") from None
+    seconds, nsteps, natoms = loop.seconds, loop.steps, loop.atoms
+    memory = memory_per_rank(run.output)
     return {
-        "lammps": version.group(1) if version else None,
+        "lammps": lammps_version(run.output),
         "model": model,
         "ranks": ranks,
         "threads": threads,
@@ -110,7 +105,7 @@ def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path, thr
         "seconds": seconds,
         "particle_steps_per_s": natoms * nsteps / seconds,
         # LAMMPS's estimate of what it allocated (atoms, ghosts, neighbour lists), all ranks
-        "bytes_per_particle": float(memory.group(1)) * 2**20 * ranks / natoms if memory else None,
+        "bytes_per_particle": memory * 2**20 * ranks / natoms if memory else None,
     }
 
 
@@ -183,30 +178,6 @@ def targets(summary: dict | None, hybrid: dict | None, sizes: dict | None) -> li
         rows.append((f"cost per particle-step, most/least over {min(sizes)}-{max(sizes)} particles", spread,
                      TARGET_SIZE_SPREAD, spread <= TARGET_SIZE_SPREAD))
     return rows
-
-
-def machine() -> dict:
-    """CPU model, vector flags, cores and Python/OS of this machine, for the report."""
-    info = {"cpu": platform.processor() or platform.machine(), "flags": [], "cores": os.cpu_count(),
-            "platform": platform.platform()}
-    try:
-        text = Path("/proc/cpuinfo").read_text()
-    except OSError:
-        return info
-    name = re.search(r"^model name\s*:\s*(.+)$", text, re.M)
-    flags = re.search(r"^flags\s*:\s*(.+)$", text, re.M)
-    if name:
-        info["cpu"] = name.group(1).strip()
-    if flags:
-        have = set(flags.group(1).split())
-        info["flags"] = [f for f in VECTOR_FLAGS if f in have]
-    return info
-
-
-def rounds_order(keys: list, round_index: int) -> list:
-    """The runs of one round, rotated by the round number so that no model always runs first."""
-    k = round_index % len(keys)
-    return keys[k:] + keys[:k]
 
 
 def summarise(runs: list[dict], models: list[str], ranks: list[int]) -> dict:
@@ -342,6 +313,6 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench") -> 
 
 
 if __name__ == "__main__":
-    from .cli import report_errors
+    from .errors import report_errors
 
     sys.exit(report_errors(main))

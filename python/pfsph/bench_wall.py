@@ -56,9 +56,11 @@ from pathlib import Path
 import numpy as np
 
 from . import scene
-from .bench import machine, rounds_order
 from .errors import LogError
-from .run import find_deck, run_deck
+from .lammps_log import loop_summary
+from .run import run_deck
+from .decks import find_deck
+from .timing import machine, rounds_order
 
 DECK = "sliding_drop.lmp"
 #: the paper's domain for the sliding drops (section 4.2), h
@@ -74,12 +76,7 @@ ALL_VARIANTS = ("no", "yes", "store", "free")
 #: the goal of issue 12: the wall takes less than this share of a step
 GOAL = 0.10
 
-LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-SECTION_RE = re.compile(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([0-9.eE+-]+)?\s*\|\s*([0-9.eE+-]+)",
-                        re.M)
-BUILDS_RE = re.compile(r"Neighbor list builds = (\d+)")
 ACTIVE_RE = re.compile(r"WALL ECONOMY: (\d+) of (\d+) wall atoms active at the end")
-CPU_RE = re.compile(r"([0-9.]+)% CPU use with")
 STORED_RE = re.compile(r"at most (\d+) stored at once")
 
 CSV_FIELDS = ["set", "radius", "lx", "ly", "fluid", "wall", "variant", "round", "steps", "loop_s",
@@ -214,18 +211,15 @@ def format_extras(rows: list[dict], basis: str = "wall") -> str:
 
 def parse_log(text: str) -> dict:
     """Loop time, timer sections (average over ranks, s), neighbour builds and active wall atoms."""
-    match = LOOP_RE.search(text)
-    if match is None:
-        raise LogError("wall benchmark run printed no 'Loop time' line")
-    seconds, _, steps, _ = match.groups()
-    sections = {name.lower(): float(avg) for name, _, avg in SECTION_RE.findall(text[match.end():])}
-    builds = BUILDS_RE.search(text, match.end())
+    try:
+        loop = loop_summary(text)
+    except LogError as exc:
+        raise LogError(f"wall benchmark run: {exc}") from None
     active = ACTIVE_RE.search(text)
-    cpu = CPU_RE.search(text, match.end())
     stored = STORED_RE.search(text)
-    return {"loop_s": float(seconds), "steps": int(steps), "cpu_pct": float(cpu.group(1)) if cpu else float("nan"),
-            **{f"{k}_s": sections.get(k, float("nan")) for k in ("pair", "neigh", "comm", "modify", "other")},
-            "builds": int(builds.group(1)) if builds else -1,
+    return {"loop_s": loop.seconds, "steps": loop.steps, "cpu_pct": loop.cpu_pct,
+            **{f"{k}_s": loop.sections.get(k, float("nan")) for k in ("pair", "neigh", "comm", "modify", "other")},
+            "builds": loop.builds,
             "active_wall": int(active.group(1)) if active else -1,
             "stored_peak": int(stored.group(1)) if stored else -1}
 
@@ -330,7 +324,7 @@ def format_table(table: list[dict], basis: str = "wall") -> str:
         return "-" if s is None else f"{s['median']:.2f}"
 
     out = []
-    for kind, title in (("size", "paper domain 128 x 64 h"), ("area", f"wall-area sweep")):
+    for kind, title in (("size", "paper domain 128 x 64 h"), ("area", "wall-area sweep")):
         rows = [t for t in table if t["set"] == kind]
         if not rows:
             continue
@@ -486,6 +480,6 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench_wall"
 
 
 if __name__ == "__main__":
-    from .cli import report_errors
+    from .errors import report_errors
 
     sys.exit(report_errors(main))

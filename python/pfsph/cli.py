@@ -32,7 +32,6 @@ otherwise; its help shows that default, read with :func:`inspect.signature`.
 
 import argparse
 import csv
-import importlib
 import inspect
 import json
 import subprocess
@@ -40,7 +39,9 @@ import sys
 from pathlib import Path
 
 from . import scene
-from .errors import MissingFileError, ParameterError, PfsphError, UsageError, check_positive
+from .options import fill_library_defaults, given, library_default, option
+from .scene.options import add_droplet_options, add_flat_options, add_outputs, add_rough_options, add_wall_options
+from .errors import MissingFileError, ParameterError, UsageError, check_positive, report_errors
 from .params import FLUID_TYPE, NUMBER_DENSITY, WALL_TYPE
 
 EPILOG = f"""Model units: h = m = 1 (kernel support and particle mass); number density {NUMBER_DENSITY:g} per h^3.
@@ -52,19 +53,6 @@ OUTPUT_OPTIONS = ("out", "json", "csv", "deck")
 #: the folder of the campaign drivers in a checkout (every .py file in it not starting with _ is a driver;
 #: their shared code lives in pfsph.campaign)
 DRIVER_FOLDER = "calibration"
-
-
-def report_errors(func, *args, **kwargs):
-    """Run ``func(*args, **kwargs)``; a pfsph error ends with ``error: <message>`` and exit status 2.
-
-    Only :class:`~pfsph.errors.PfsphError` is caught: any other exception is a bug and keeps its
-    traceback.  Returns ``func``'s exit status (0 where it returns None).
-    """
-    try:
-        return func(*args, **kwargs) or 0
-    except PfsphError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
 
 
 def _emit(args, summary, rows=None):
@@ -91,19 +79,6 @@ def _check_outputs(args):
 
 
 # ----------------------------------------------------------------------------- defaults: the library's
-
-def library_default(feeds):
-    """Default of the library parameter ``feeds``, ``"module:callable:parameter"`` (module under pfsph).
-
-    Returns :data:`inspect.Parameter.empty` for a parameter without a default.
-    """
-    module, func, name = feeds.split(":")
-    target = getattr(importlib.import_module(f".{module}", __package__), func)
-    parameters = inspect.signature(target).parameters
-    if name not in parameters:
-        raise TypeError(f"pfsph.{module}.{func} has no parameter {name!r} (an option of the pfsph command feeds it)")
-    return parameters[name].default
-
 
 def _shown(value):
     if isinstance(value, float):
@@ -134,33 +109,6 @@ class _Parser(argparse.ArgumentParser):
         super().__init__(*args, formatter_class=formatter_class, allow_abbrev=allow_abbrev, **kwargs)
 
 
-def _option(p, *flags, feeds, help, fill=False, **kwargs):
-    """Add an option that feeds the library parameter ``feeds`` (``"module:callable:parameter"``).
-
-    The option is declared with ``default=None``: a command passes it on only when given (:func:`_given`),
-    and the library's own default applies otherwise.  ``fill=True``: :func:`main` puts the library's
-    default in its place, for commands that pass every option on.
-    """
-    action = p.add_argument(*flags, default=None, help=help, **kwargs)
-    action.feeds = feeds
-    if fill:
-        p.set_defaults(_fill=(p.get_default("_fill") or ()) + ((action.dest, feeds),))
-    return action
-
-
-def _fill_library_defaults(args):
-    """Put the library's default in place of every ``fill=True`` option the user left out."""
-    for dest, feeds in getattr(args, "_fill", ()):
-        if getattr(args, dest) is None:
-            setattr(args, dest, library_default(feeds))
-
-
-def _given(args, *names, **renamed):
-    """Keyword arguments of a library call from the options the user gave: ``name`` or ``parameter="dest"``."""
-    pairs = {**{n: n for n in names}, **renamed}
-    return {param: getattr(args, dest) for param, dest in pairs.items() if getattr(args, dest, None) is not None}
-
-
 def _refuse(args, dests, reason):
     """A UsageError if any of the options ``dests`` was given: ``reason`` says when they apply."""
     given = ["--" + d.replace("_", "-") for d in dests if getattr(args, d, None) is not None]
@@ -179,7 +127,7 @@ def _wall_material(args):
     """Number density and particle mass of the wall: ``--wall-density``/``--wall-mass``, or ``--wall-refine K``
     (K times the fluid's number density, mass 1/K: the fluid's mass density on a finer lattice)."""
     if args.wall_refine is None:
-        return _given(args, density="wall_density", mass="wall_mass")
+        return given(args, density="wall_density", mass="wall_mass")
     _refuse(args, ("wall_density", "wall_mass"), "not with --wall-refine (it sets both)")
     k = check_positive("--wall-refine", args.wall_refine)
     return {"density": k * (NUMBER_DENSITY if args.density is None else args.density), "mass": 1.0 / k}
@@ -190,36 +138,36 @@ def _wall(args, kind):
     if args.box is None:
         raise UsageError("a wall needs --box LX LY")
     lx, ly = args.box
-    common = {**_given(args, "thickness", "density", "lz"), **_wall_material(args)}
+    common = {**given(args, "thickness", "density", "lz"), **_wall_material(args)}
     if kind == "flat":
         _refuse(args, ROUGH_OPTIONS, "only for a rough wall (--wall rough)")
         if getattr(args, "wall_placement", None) in (None, "lattice"):
             _refuse(args, ("wall_seed",), "only for a rough wall or --wall-placement random or amorphous")
-        wall = scene.flat_wall(lx, ly, **common, **_given(args, placement="wall_placement",
-                                                          min_distance="wall_min_distance", seed="wall_seed"))
+        wall = scene.flat_wall(lx, ly, **common, **given(args, placement="wall_placement",
+                                                         min_distance="wall_min_distance", seed="wall_seed"))
     else:
         _refuse(args, FLAT_OPTIONS, "only for a flat wall")
         missing = [f"--{d}" for d in ("hurst", "rms") if getattr(args, d) is None]
         if missing:
             raise UsageError(f"a rough wall needs {' and '.join(missing)}")
         _refuse(args, ("wall_depth",) if args.full_wall else (), "not with --full-wall")
-        depth = {"depth": None} if args.full_wall else _given(args, depth="wall_depth")
+        depth = {"depth": None} if args.full_wall else given(args, depth="wall_depth")
         wall = scene.rough_wall(lx, ly, args.hurst, args.rms, **common, **depth,
-                                **_given(args, "lambda_min", "lambda_max", seed="wall_seed"))
+                                **given(args, "lambda_min", "lambda_max", seed="wall_seed"))
     if args.prewet is None:
         _refuse(args, ("film_placement",), "only with --prewet (it places the film)")
         return wall
-    return scene.prewet(wall, args.prewet, **_given(args, "density", "seed", placement="film_placement"))
+    return scene.prewet(wall, args.prewet, **given(args, "density", "seed", placement="film_placement"))
 
 
 def _cmd_scene_droplet(args):
-    drop = scene.droplet(**_given(args, "radius", "density", "placement", "seed", n_particles="particles"))
+    drop = scene.droplet(**given(args, "radius", "density", "placement", "seed", n_particles="particles"))
     if args.wall == "none":
         _refuse(args, WALL_OPTIONS + ROUGH_OPTIONS + FLAT_OPTIONS + ("gap",),
                 "only for a drop on a wall (--wall flat or rough)")
         result = drop
     else:
-        result = scene.place_droplet(_wall(args, args.wall), drop, **_given(args, "gap", "lz"))
+        result = scene.place_droplet(_wall(args, args.wall), drop, **given(args, "gap", "lz"))
     data, meta = result.write(args.out)
     _emit(args, {"data": str(data), "metadata": str(meta), "counts": result.counts(),
                  "radius": drop.metadata["parameters"]["radius"]})
@@ -235,10 +183,10 @@ def _cmd_scene_wall(args):
 
 
 def _cmd_scene_relax(args):
-    box = scene.random_box(args.length, **_given(args, "density", "seed"))
+    box = scene.random_box(args.length, **given(args, "density", "seed"))
     data, meta = box.write(args.out)
     deck = scene.relaxation_deck(str(data), args.relaxed,
-                                 **_given(args, "viscosity", "v_stop", "max_steps", "density"))
+                                 **given(args, "viscosity", "v_stop", "max_steps", "density"))
     with open(args.deck, "w", encoding="utf-8") as fh:
         fh.write(deck)
     _emit(args, {"data": str(data), "metadata": str(meta), "deck": args.deck, "counts": box.counts()})
@@ -257,29 +205,23 @@ def _cmd_contact_angle(args):
     u = dumpio.open_dump(args.dump)
     run = ContactAngle(u, verbose=not args.quiet, downhill_deg=args.downhill, density=args.density,
                        base_offset=args.base_offset, film_height=args.film_height).run(**_frames(args))
-    r = run.results
-    _emit(args, {"dump": args.dump, "frames": run.n_frames, "summary": r.summary, "units": "degrees",
-                 "last": {k: r[k][-1] for k in ("theta_cap", "theta_cap_err", "theta_mean", "theta_std",
-                                                "theta_advancing", "theta_receding", "theta_max", "theta_min")},
-                 "last_sections": r.theta_sections[-1]}, run.table())
+    _emit(args, {"dump": args.dump, **run.results.summary}, run.table())
 
 
 def _cmd_kinematics(args):
     from . import dumpio
     from .analysis.kinematics import DropKinematics
+    from .lammps_log import step_times
 
     u = dumpio.open_dump(args.dump)
     times = None
     if args.log:
         sl = slice(args.start, args.stop, args.step)
         steps = [u.trajectory.ts.data["step"] for _ in u.trajectory[sl]]
-        times = dumpio.step_times(args.log, steps)
+        times = step_times(args.log, steps)
     run = DropKinematics(u, window=args.window, times=times, downhill_deg=args.downhill,
                          film_height=args.film_height, verbose=not args.quiet).run(**_frames(args))
-    r = run.results
-    _emit(args, {"dump": args.dump, "frames": run.n_frames, "window": r.window, "v_max": r.v_max,
-                 "t_v_max": r.t_v_max, "mean_velocity": r.mean_velocity, "mean_velocity_err": r.mean_velocity_err,
-                 "mean_velocity_com": r.mean_velocity_com, "units": "h, model time"}, run.table())
+    _emit(args, {"dump": args.dump, **run.results.summary}, run.table())
 
 
 def _cmd_film(args):
@@ -289,12 +231,7 @@ def _cmd_film(args):
     u = dumpio.open_dump(args.dump)
     run = FilmAnalysis(u, density=args.density, cell=args.cell, film_height=args.film_height,
                        verbose=not args.quiet).run(**_frames(args))
-    r = run.results
-    _emit(args, {"dump": args.dump, "frames": run.n_frames, "film_fraction": r.film_fraction[-1],
-                 "mean_thickness": r.mean_thickness[-1], "median_thickness": r.median_thickness[-1],
-                 "max_thickness": r.max_thickness[-1], "coverage": r.coverage[-1],
-                 "trail_fraction": r.trail_fraction[-1], "n_leak": r.n_leak[-1],
-                 "profile_x": r.profile_x, "profile": r.profile, "units": "h"}, run.table())
+    _emit(args, {"dump": args.dump, **run.results.summary}, run.table())
 
 
 def _cmd_film_stability(args):
@@ -304,8 +241,8 @@ def _cmd_film_stability(args):
         print("warning: no --log: frame times are the dump's step numbers (fix pfsph/dt varies dt; give the "
               "run's log)", file=sys.stderr)
     run = analyze_run(args.dumps, args.log, verbose=not args.quiet, **_frames(args),
-                      **_given(args, "cell", "contact_height", "leak_depth", "pile_height", "covered_threshold",
-                               "min_patch", "confirm"))
+                      **given(args, "cell", "contact_height", "leak_depth", "pile_height", "covered_threshold",
+                              "min_patch", "confirm"))
     _emit(args, {"dumps": args.dumps, "logs": args.log, **run.results.summary}, run.table())
 
 
@@ -315,21 +252,19 @@ def _cmd_surface_tension(args):
 
     u = dumpio.open_dump(args.dump, columns=dumpio.STRESS_COLUMNS)
     run = SurfaceTension(u, radius=args.radius, density=args.density, verbose=not args.quiet).run(**_frames(args))
-    r = run.results
-    _emit(args, {"dump": args.dump, "frames": run.n_frames, "sigma_mean": r.sigma_mean, "sigma_std": r.sigma_std,
-                 "pressure_mean": r.pressure_mean, "radius": r.radius[-1], "r_v": r.r_v[-1],
-                 "units": "model units (h = m = 1)"}, run.table())
+    _emit(args, {"dump": args.dump, **run.results.summary}, run.table())
 
 
 def _cmd_critical(args):
     from .analysis.critical import critical_drop
 
-    result = critical_drop(args.prefix, log=args.log, **_given(args, "threshold", "confirm", "sigma"))
-    _emit(args, result.summary())
+    result = critical_drop(args.prefix, log=args.log, **given(args, "threshold", "confirm", "sigma"))
+    _emit(args, result.results.summary)
 
 
 def _cmd_sliding(args):
-    from .analysis.sliding import analyze_run, check_inclination
+    from .analysis.sliding import analyze_run
+    from .errors import check_inclination
 
     check_inclination(args.alpha)
     if not args.log:
@@ -341,8 +276,8 @@ def _cmd_sliding(args):
 
         surface["surface"] = SurfaceMap.from_data(args.surface)
     run = analyze_run(args.dumps, args.log, alpha=args.alpha, mu=args.mu, verbose=not args.quiet, **_frames(args),
-                      **_given(args, "g", "sigma", "window", "fraction", "min_travel", "detect", "contact_height",
-                               "film_height", "film_particles"), **surface)
+                      **given(args, "g", "sigma", "window", "fraction", "min_travel", "detect", "contact_height",
+                              "film_height", "film_particles"), **surface)
     _emit(args, {"dumps": args.dumps, "logs": args.log, **run.results.summary}, run.table())
 
 
@@ -633,60 +568,6 @@ def _cmd_campaign_inclined(args):
 
 # ----------------------------------------------------------------------------- parser
 
-def _add_outputs(p, out_help="data file to write (a .json with metadata goes beside it)"):
-    p.add_argument("--out", required=True, help=out_help)
-    p.add_argument("--json", help="write the summary here instead of printing it")
-
-
-def _add_wall_options(p, builder, box_required):
-    g = p.add_argument_group("wall")
-    g.add_argument("--box", type=float, nargs=2, metavar=("LX", "LY"), required=box_required,
-                   help="periodic box lengths in x and y, h (the paper: 32 32 or 128 64)")
-    _option(g, "--lz", type=float, feeds=f"scene:{builder}:lz",
-            help="box height, h (with a drop: at least h above the drop's top)")
-    _option(g, "--thickness", "--wall-thickness", type=float, feeds=f"scene:{builder}:thickness",
-            help="wall depth below its surface (its lowest point, if rough), h; at least h")
-    _option(g, "--prewet", type=float, metavar="T", feeds="scene:prewet:thickness",
-            help="cover the wall with a fluid film of thickness T, h (the paper: 0.3-0.5)")
-    _option(g, "--film-placement", choices=["lattice", "random"], feeds="scene:prewet:placement",
-            help="the film's particles, with --prewet: layers on the wall's grid (runnable), or random x, y "
-                 "(for synthetic analyses: LAMMPS refuses its density peaks)")
-    _option(g, "--wall-density", type=float, metavar="N", feeds=f"scene:{builder}:density",
-            help="number density of the wall alone, per h^3 (default: --density)")
-    _option(g, "--wall-mass", type=float, metavar="M", feeds=f"scene:{builder}:mass",
-            help="mass of a wall particle (the data file's Masses of type 2)")
-    g.add_argument("--wall-refine", type=float, metavar="K",
-                   help="a wall K times as dense as the fluid with particles of mass 1/K: the fluid's mass "
-                        "density on a finer lattice (instead of --wall-density and --wall-mass)")
-    _option(g, "--wall-seed", type=int, feeds="scene:rough_wall:seed",
-            help="seed of the rough wall's spectral synthesis, or of a random or amorphous flat wall")
-
-
-def _add_flat_options(p):
-    g = p.add_argument_group("flat wall")
-    _option(g, "--wall-placement", choices=["lattice", "random", "amorphous"], feeds="scene:flat_wall:placement",
-            help="columns on a grid; random positions (not relaxed); or random positions relaxed to a nearest "
-                 "distance (--wall-min-distance) under a top layer in the plane of the wall's top")
-    _option(g, "--wall-min-distance", type=float, metavar="D", feeds="scene:flat_wall:min_distance",
-            help="nearest distance of two particles of the amorphous wall, h (default 0.85 particle spacings)")
-
-
-def _add_rough_options(p, required):
-    g = p.add_argument_group("rough wall (self-affine, by spectral synthesis)")
-    _option(g, "--hurst", type=float, required=required, feeds="scene:rough_wall:hurst",
-            help="Hurst exponent zeta in (0, 1) (the paper: 0.25, 0.5, 0.75)")
-    _option(g, "--rms", type=float, required=required, feeds="scene:rough_wall:rms", help="rms height, h")
-    _option(g, "--lambda-min", type=float, feeds="scene:rough_wall:lambda_min",
-            help="short cut-off wavelength, h (default 4 particle spacings, about 1.2 h)")
-    _option(g, "--lambda-max", type=float, feeds="scene:rough_wall:lambda_max",
-            help="long cut-off wavelength, h (default min(LX, LY))")
-    _option(g, "--wall-depth", type=float, metavar="D", feeds="scene:rough_wall:depth",
-            help="keep only the wall within D h of where fluid can be: 1 for a constant-density wall "
-                 "(the calibrated set), 2 for a summed one (the paper's)")
-    g.add_argument("--full-wall", action="store_true", default=None,
-                   help="fill every column down to --thickness below the lowest point (instead of --wall-depth)")
-
-
 def _add_scene_parsers(sub):
     p = sub.add_parser("scene", help="write a LAMMPS data file (+ JSON metadata) to start a run from")
     scs = p.add_subparsers(dest="scene", metavar="KIND", required=True)
@@ -694,23 +575,7 @@ def _add_scene_parsers(sub):
     p = scs.add_parser("droplet", help="a spherical drop, bare or resting on a flat, rough or prewetted wall",
                        epilog="Example: pfsph scene droplet --radius 4.82 --placement lattice --box 32 32 "
                               "--out drop.data")
-    g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--radius", type=float, help="drop radius R, h")
-    g.add_argument("--particles", type=int, help="number of drop particles (the radius follows from the density)")
-    _option(p, "--placement", choices=["random", "lattice"], feeds="scene:droplet:placement",
-            help="random positions, the paper's start, which must be relaxed first (relax-deck): their local "
-                 "densities exceed the van der Waals EOS singularity; or an fcc lattice cut to the sphere")
-    _option(p, "--seed", type=int, feeds="scene:droplet:seed", help="seed of the random drop and of the film")
-    _option(p, "--density", type=float, feeds="scene:droplet:density",
-            help="number density n of drop, wall and film, per h^3")
-    p.add_argument("--wall", choices=["flat", "rough", "none"], default="flat",
-                   help="the wall under the drop (default flat); none: the bare drop in its own box")
-    _option(p, "--gap", type=float, feeds="scene:place_droplet:gap",
-            help="height of the drop above its resting position on the wall, h")
-    _add_wall_options(p, "flat_wall", box_required=False)
-    _add_flat_options(p)
-    _add_rough_options(p, required=False)
-    _add_outputs(p)
+    add_droplet_options(p)
     p.set_defaults(func=_cmd_scene_droplet)
 
     for kind, help_text, epilog in (
@@ -719,28 +584,28 @@ def _add_scene_parsers(sub):
              "Example: pfsph scene rough-wall --box 128 64 --hurst 0.75 --rms 1 --out rough.data")):
         builder = f"{kind}_wall"
         p = scs.add_parser(f"{kind}-wall", help=help_text, epilog=epilog)
-        _add_wall_options(p, builder, box_required=True)
+        add_wall_options(p, builder, box_required=True)
         if kind == "rough":
-            _add_rough_options(p, required=True)
+            add_rough_options(p, required=True)
         else:
-            _add_flat_options(p)
-        _option(p, "--density", type=float, feeds=f"scene:{builder}:density",
-                help="number density of wall and film, per h^3")
-        _option(p, "--seed", type=int, feeds="scene:prewet:seed", help="seed of the film positions, with --prewet")
-        _add_outputs(p)
+            add_flat_options(p)
+        option(p, "--density", type=float, feeds=f"scene:{builder}:density",
+               help="number density of wall and film, per h^3")
+        option(p, "--seed", type=int, feeds="scene:prewet:seed", help="seed of the film positions, with --prewet")
+        add_outputs(p)
         p.set_defaults(func=_cmd_scene_wall, kind=kind)
 
     p = scs.add_parser("relax-deck", help="random periodic fluid box + the LAMMPS deck that relaxes it")
     p.add_argument("--length", type=float, required=True, help="cube edge, h")
     p.add_argument("--deck", required=True, help="LAMMPS input file to write")
     p.add_argument("--relaxed", default="relaxed.data", help="data file the deck writes (default relaxed.data)")
-    _option(p, "--viscosity", type=float, feeds="scene:relaxation_deck:viscosity", help="relaxation viscosity")
-    _option(p, "--v-stop", type=float, feeds="scene:relaxation_deck:v_stop",
-            help="stop when all speeds are below this")
-    _option(p, "--max-steps", type=int, feeds="scene:relaxation_deck:max_steps", help="at most this many steps")
-    _option(p, "--density", type=float, feeds="scene:random_box:density", help="number density, per h^3")
-    _option(p, "--seed", type=int, feeds="scene:random_box:seed", help="seed of the random positions")
-    _add_outputs(p, "data file of the random box")
+    option(p, "--viscosity", type=float, feeds="scene:relaxation_deck:viscosity", help="relaxation viscosity")
+    option(p, "--v-stop", type=float, feeds="scene:relaxation_deck:v_stop",
+           help="stop when all speeds are below this")
+    option(p, "--max-steps", type=int, feeds="scene:relaxation_deck:max_steps", help="at most this many steps")
+    option(p, "--density", type=float, feeds="scene:random_box:density", help="number density, per h^3")
+    option(p, "--seed", type=int, feeds="scene:random_box:seed", help="seed of the random positions")
+    add_outputs(p, "data file of the random box")
     p.set_defaults(func=_cmd_scene_relax)
 
 
@@ -784,7 +649,7 @@ def _add_analysis_parsers(sub):
         p = ans.add_parser(name, help=help_text, epilog=epilog)
         _add_analysis_common(p)
         for flag, param, text in options:
-            _option(p, flag, type=float, feeds=f"{feeds}:{param}", fill=True, help=text)
+            option(p, flag, type=float, feeds=f"{feeds}:{param}", fill=True, help=text)
         p.set_defaults(func=func)
     ans.choices["kinematics"].add_argument("--log", help="LAMMPS log with Step and Time columns "
                                                          "(needed with fix pfsph/dt)")
@@ -797,12 +662,12 @@ def _add_analysis_parsers(sub):
     p.add_argument("prefix", metavar="PREFIX", help="output prefix of the run (with its folder)")
     p.add_argument("--log", help="read the deck's SETUP/ONSET lines from this LAMMPS log instead of PREFIX.onsets")
     p.add_argument("--json", help="write the summary JSON here instead of printing it")
-    _option(p, "--threshold", type=float, feeds="analysis.critical:critical_drop:threshold",
-            help="onset threshold on the front/rear displacement, h (default: the run's -var onset)")
-    _option(p, "--confirm", type=int, feeds="analysis.critical:critical_drop:confirm",
-            help="blocks in a row over the threshold that make an onset (default: the run's -var confirm)")
-    _option(p, "--sigma", type=float, feeds="analysis.critical:critical_drop:sigma",
-            help="surface tension of Bo' (default: the run's, from its parameter set)")
+    option(p, "--threshold", type=float, feeds="analysis.critical:critical_drop:threshold",
+           help="onset threshold on the front/rear displacement, h (default: the run's -var onset)")
+    option(p, "--confirm", type=int, feeds="analysis.critical:critical_drop:confirm",
+           help="blocks in a row over the threshold that make an onset (default: the run's -var confirm)")
+    option(p, "--sigma", type=float, feeds="analysis.critical:critical_drop:sigma",
+           help="surface tension of Bo' (default: the run's, from its parameter set)")
     p.set_defaults(func=_cmd_critical)
 
     p = ans.add_parser("sliding", help="velocity plateau, Ca, Bo sin(alpha), Re, footprint shape and trailing film "
@@ -813,10 +678,10 @@ def _add_analysis_parsers(sub):
     p.add_argument("dumps", nargs="+", metavar="DUMP", help="the run's dump(s) (id type x y z ix iy iz ...)")
     p.add_argument("--log", action="append", metavar="LOG",
                    help="the run's LAMMPS log, for the frame times (fix pfsph/dt varies dt); repeat after a resume")
-    _option(p, "--alpha", type=float, required=True, feeds="analysis.sliding:SlidingDrop:alpha",
-            help="inclination of the wall, degrees in [0, 90] (the deck's -var alpha)")
-    _option(p, "--mu", type=float, required=True, feeds="analysis.sliding:SlidingDrop:mu",
-            help="viscosity of the run (the deck's -var mu)")
+    option(p, "--alpha", type=float, required=True, feeds="analysis.sliding:SlidingDrop:alpha",
+           help="inclination of the wall, degrees in [0, 90] (the deck's -var alpha)")
+    option(p, "--mu", type=float, required=True, feeds="analysis.sliding:SlidingDrop:mu",
+           help="viscosity of the run (the deck's -var mu)")
     for flag, param, text in (("--g", "g", "magnitude of gravity of the run"),
                               ("--sigma", "sigma", "surface tension of Ca and Bo"),
                               ("--window", "window", "velocity window, time units (default the span / 8)"),
@@ -826,12 +691,12 @@ def _add_analysis_parsers(sub):
                               ("--contact-height", "contact_height", "contact-line particles lie this close to "
                                                                      "the wall's top layer, h"),
                               ("--film-height", "film_height", "fluid columns lower than this are film, h")):
-        _option(p, flag, type=float, feeds=f"analysis.sliding:SlidingDrop:{param}", help=text)
-    _option(p, "--detect", choices=["com", "front"], feeds="analysis.sliding:SlidingDrop:detect",
-            help="find the plateau on the centre of mass or the front (v is the front's)")
-    _option(p, "--film-particles", type=int, metavar="N", feeds="analysis.sliding:SlidingDrop:film_particles",
-            help="a prewetted wall's film particles at the start (the scene's fluid less its drop): left out of "
-                 "the drop volume of Bo and Re")
+        option(p, flag, type=float, feeds=f"analysis.sliding:SlidingDrop:{param}", help=text)
+    option(p, "--detect", choices=["com", "front"], feeds="analysis.sliding:SlidingDrop:detect",
+           help="find the plateau on the centre of mass or the front (v is the front's)")
+    option(p, "--film-particles", type=int, metavar="N", feeds="analysis.sliding:SlidingDrop:film_particles",
+           help="a prewetted wall's film particles at the start (the scene's fluid less its drop): left out of "
+                "the drop volume of Bo and Re")
     p.add_argument("--surface", metavar="DATA",
                    help="the run's scene data file: heights are measured above the wall under each particle "
                         "(a rough wall), not above its highest particle")
@@ -862,7 +727,7 @@ def _add_film_stability_parser(ans):
             ("--covered-threshold", "covered_threshold", float, "a frame with less of the wall covered is broken"),
             ("--min-patch", "min_patch", float, "smallest wet set counted as a patch, h^2"),
             ("--confirm", "confirm", int, "broken frames in a row that make a breakup")):
-        _option(p, flag, type=kind, feeds=f"{feeds}:{param}", help=text)
+        option(p, flag, type=kind, feeds=f"{feeds}:{param}", help=text)
     for flag, text in (("--start", "first frame"), ("--stop", "stop before this frame"), ("--step", "frame stride")):
         p.add_argument(flag, type=int, help=text)
     p.add_argument("--json", help="write the summary JSON here instead of printing it")
@@ -997,7 +862,7 @@ def build_parser():
 
 
 def _dispatch(args):
-    _fill_library_defaults(args)
+    fill_library_defaults(args)
     _check_outputs(args)
     return args.func(args)
 

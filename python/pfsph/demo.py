@@ -30,8 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .params import CALIBRATED, CALIBRATED_THETA, PAPER, include_path, s_sf_for_theta, slab_sigma, theta_for_s_sf
-from .run import find_deck, run_deck
+from .params import CALIBRATED, CALIBRATED_THETA, PAPER, s_sf_for_theta, slab_sigma, theta_for_s_sf
+from .decks import find_deck, include_path
+from .run import run_deck
 
 #: the paper's static angle the sessile demo reproduces by default, degrees (its calibrated s_sf: params)
 DEMO_THETA = 60.0
@@ -270,6 +271,6 @@ def main(argv=None, prog: str = "python -m pfsph.demo") -> int:
 
 
 if __name__ == "__main__":
-    from .cli import report_errors
+    from .errors import report_errors
 
     sys.exit(report_errors(main))

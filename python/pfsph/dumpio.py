@@ -1,4 +1,4 @@
-"""Reading LAMMPS dumps and logs for pfsph analyses (and writing small test dumps).
+"""Reading LAMMPS dumps and data files for pfsph analyses (and writing small test dumps).
 
 Dumps are read with MDAnalysis (``format="LAMMPSDUMP"``); this module adds the
 checks MDAnalysis does not make -- required columns present, no frame truncated --
@@ -13,9 +13,9 @@ MDAnalysis notes (2.11) that the analyses rely on:
   ``additional_columns`` and appear, sorted by atom id, in ``ts.data[name]``;
 * positions are shifted so that the box starts at the origin;
 * ``ts.time`` is the dump's step times ``dt`` (default 1); with a variable time
-  step (``fix pfsph/dt``) take times from the log, :func:`step_times`.
+  step (``fix pfsph/dt``) take times from the log, :func:`pfsph.lammps_log.step_times`.
 
-Logs are parsed with ``lammps.formats.LogFile`` from the LAMMPS wheel.
+Logs are read by :mod:`pfsph.lammps_log`.
 """
 
 import warnings
@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DumpError, LogError
+from .errors import DumpError
 
 #: Columns every pfsph analysis needs.
 BASE_COLUMNS = ("id", "type", "x", "y", "z")
@@ -243,67 +243,6 @@ def write_dump(path, frames, box, columns=("id", "type", "x", "y", "z")):
             fh.write("ITEM: ATOMS " + " ".join(columns) + "\n")
             fmt = ["%d", "%d"] + ["%.8g"] * (len(columns) - 2)
             np.savetxt(fh, table, fmt=fmt)
-
-
-def read_log(path):
-    """Thermo output of a LAMMPS log, via ``lammps.formats.LogFile``.
-
-    Parameters
-    ----------
-    path : str or Path
-        LAMMPS log file.
-
-    Returns
-    -------
-    list of dict
-        One dict per ``run``: thermo keyword -> numpy array.
-    """
-    path = _existing_file(path, "log file", LogError)
-    try:
-        from lammps.formats import LogFile
-    except ImportError as exc:
-        raise LogError(f"reading logs needs the LAMMPS Python module: {exc}") from None
-    try:
-        log = LogFile(str(path))
-    except Exception as exc:
-        raise LogError(f"cannot parse log {str(path)!r}: {type(exc).__name__}: {exc}") from None
-    runs = [{k: np.asarray(v, dtype=float) for k, v in run.items()} for run in log.runs]
-    if not runs:
-        raise LogError(f"log {str(path)!r} holds no thermo output")
-    return runs
-
-
-def step_times(log_path, steps):
-    """Simulation time of dump steps, from the ``Step`` and ``Time`` thermo columns.
-
-    With ``fix pfsph/dt`` the time step varies, so the dump's step numbers are
-    not times; the log (``thermo_style custom step time ...``) gives them.
-
-    Parameters
-    ----------
-    log_path : str or Path
-        LAMMPS log.
-    steps : array_like
-        Dump step numbers.
-
-    Returns
-    -------
-    numpy.ndarray
-        Times, model units, linearly interpolated between thermo lines.
-    """
-    runs = read_log(log_path)
-    step = np.concatenate([r["Step"] for r in runs if "Step" in r] or [np.empty(0)])
-    if not all("Time" in r for r in runs):
-        raise LogError(f"log {str(log_path)!r} lacks a 'Time' thermo column (use thermo_style custom step time ...)")
-    time = np.concatenate([r["Time"] for r in runs])
-    order = np.argsort(step, kind="stable")
-    step, time = step[order], time[order]
-    steps = np.asarray(steps, dtype=float)
-    if steps.size and (steps.min() < step.min() or steps.max() > step.max()):
-        raise LogError(
-            f"dump steps {steps.min():g}..{steps.max():g} are outside the log's {step.min():g}..{step.max():g}"
-        )
-    return np.interp(steps, step, time)
 
 
 def data_atom_count(path) -> int:

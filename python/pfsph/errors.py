@@ -8,6 +8,7 @@ keeps its traceback.
 """
 
 import math
+import sys
 
 
 class PfsphError(ValueError):
@@ -59,3 +60,31 @@ def check_positive(name, value):
     if not (math.isfinite(v) and v > 0):
         raise ParameterError(f"{name} must be positive and finite, got {value!r}")
     return v
+
+
+def check_inclination(alpha):
+    """``alpha``, an inclination in degrees, as a float, or a ParameterError unless it lies in [0, 90].
+
+    0 is a horizontal wall (the critical deck starts there), 90 a vertical one; a wall steeper than
+    vertical is a ceiling.
+    """
+    try:
+        a = float(alpha)
+    except (TypeError, ValueError):
+        raise ParameterError(f"inclination alpha must be a number of degrees, got {alpha!r}") from None
+    if not (math.isfinite(a) and 0.0 <= a <= 90.0):
+        raise ParameterError(f"inclination alpha must lie in [0, 90] degrees, got {alpha!r}")
+    return a
+
+
+def report_errors(func, *args, **kwargs):
+    """Run ``func(*args, **kwargs)``; a pfsph error ends with ``error: <message>`` and exit status 2.
+
+    Only :class:`~pfsph.errors.PfsphError` is caught: any other exception is a bug and keeps its
+    traceback.  Returns ``func``'s exit status (0 where it returns None).
+    """
+    try:
+        return func(*args, **kwargs) or 0
+    except PfsphError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2

@@ -216,14 +216,6 @@ def lammps_include(model: ModelSet) -> str:
     return "\n".join(lines) + "\n"
 
 
-def include_path(name: str = "calibrated") -> Path:
-    """The deck include file of the set ``name``: the working tree's ``inputs/``, else the installed copy."""
-    from .run import find_deck
-
-    model_set(name)
-    return find_deck(f"params_{name}.lmp")
-
-
 def main(argv=None, prog="python -m pfsph.params") -> int:
     """Print the parameter sets as JSON, or write the deck include files (``--write DIR``)."""
     parser = argparse.ArgumentParser(prog=prog,

@@ -7,17 +7,16 @@ and turn a failed run into an exception that quotes LAMMPS's ``ERROR`` line.
 
 from __future__ import annotations
 
-import re
 import shutil
 import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from .decks import include_path
 from .errors import MissingFileError, ParameterError, PfsphError
+from .lammps_log import THERMO_STEP, total_wall_seconds
 from .plugin import lammps_environment
-
-STEP_RE = re.compile(r"^\s*(\d+)\s+[-+0-9.eE]")
 
 
 class LammpsRunError(PfsphError, RuntimeError):
@@ -32,18 +31,6 @@ class RunResult:
     log: Path
     output: str
     wall_seconds: float | None
-
-
-def find_deck(name: str) -> Path:
-    """A file of ``inputs/`` (deck or include file): the working directory's, else the installed copy."""
-    here = Path(__file__).resolve().parent
-    # the working directory, the installed package (pfsph/inputs), the checkout of an editable install
-    for base in (Path.cwd(), here, here.parents[1]):
-        path = base / "inputs" / name
-        if path.is_file():
-            return path
-    raise MissingFileError(f"inputs/{name} not found in {Path.cwd()} nor in the installed package: "
-                           "reinstall pfsph (pip install .)")
 
 
 def lmp_command(nprocs: int = 1) -> list[str]:
@@ -113,8 +100,6 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
     cmd = lmp_command(nprocs) + ["-in", str(deck), "-log", log_name, "-nocite"] + [str(a) for a in extra_args]
     variables = dict(variables or {})
     if params is not None and "params" not in variables:
-        from .params import include_path
-
         variables["params"] = include_path(params)
     for name, value in variables.items():
         cmd += ["-var", str(name), str(value)]
@@ -133,7 +118,7 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
         for line in proc.stdout:
             lines.append(line)
             if bar is not None:
-                m = STEP_RE.match(line)
+                m = THERMO_STEP.match(line)
                 if m and int(m.group(1)) > bar.n:
                     bar.update(min(int(m.group(1)), bar.total) - bar.n)
         proc.wait(timeout=timeout)
@@ -148,9 +133,5 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
         errors = [ln.strip() for ln in lines if ln.startswith("ERROR")]
         detail = errors[0] if errors else "".join(lines[-10:])
         raise LammpsRunError(f"LAMMPS run of {deck.name} failed (exit {proc.returncode}): {detail}")
-    wall = re.search(r"Total wall time: (\d+):(\d+):(\d+)", output)
-    seconds = None
-    if wall:
-        hh, mm, ss = (int(g) for g in wall.groups())
-        seconds = float(3600 * hh + 60 * mm + ss)
-    return RunResult(workdir=workdir, log=workdir / log_name, output=output, wall_seconds=seconds)
+    return RunResult(workdir=workdir, log=workdir / log_name, output=output,
+                     wall_seconds=total_wall_seconds(output))

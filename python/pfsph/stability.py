@@ -22,8 +22,8 @@ quantity against a reference:
 Every verdict carries its reasons, the decisive one first, and the other warnings of the log as
 notes.
 
-Why this reads the log text itself: the thermo reader of the toolkit
-(:func:`pfsph.dumpio.read_log`, i.e. ``lammps.formats.LogFile``) skips every thermo line that holds a
+Why this reads the log line by line (:func:`pfsph.lammps_log.scan_log`): LAMMPS's thermo reader
+(:func:`pfsph.lammps_log.read_thermo`, i.e. ``lammps.formats.LogFile``) skips every thermo line that holds a
 letter other than e/E -- so a row with ``nan`` or ``inf`` is dropped, not read -- and keeps the
 thermo of a run only when its ``Loop time`` line follows; the two things a failing run leaves behind
 are exactly what it cannot see (``tests/test_stability.py`` checks that).  Here the lines are scanned
@@ -42,10 +42,11 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import LogError, ParameterError
+from .errors import ParameterError
+from .lammps_log import WARNING_LINE, scan_log, scan_log_text
 
 STABLE, INACCURATE, FAILED = "stable", "inaccurate", "failed"
 #: the classes, from best to worst
@@ -63,139 +64,6 @@ DECK_WARNINGS = (LIFTOFF_WARNING, COHESION_WARNING)
 #: the decks' own warning that a stage ended before it was stationary (inputs/critical_drop.lmp); not a
 #: default reason for "inaccurate" (pass it in ``inaccurate_warnings`` to make it one)
 NOT_STATIONARY = r"still moved .* after \d+ chunks"
-#: lines of the MPI launcher or the shell that mean the process died
-CRASH_PATTERNS = (r"exited on signal", r"BAD TERMINATION", r"Segmentation fault", r"MPI_Abort",
-                  r"^Killed\b", r"core dumped")
-
-_ERROR = re.compile(r"^\s*ERROR\b")
-_WARNING = re.compile(r"^\s*WARNING\b")
-_HEADER = re.compile(r"^\s*Step\s")
-_LOOP = re.compile(r"^Loop time of ")
-_TOTAL = re.compile(r"^Total wall time:")
-_LOST = re.compile(r"Lost atoms")
-# fix pfsph/wall/active store yes: the Atoms column counts the atoms LAMMPS holds, which rises and
-# falls as wall atoms leave for the store and come back (LAMMPS's own lost-atom check still counts)
-_WALL_STORE = re.compile(r"^fix pfsph/wall/active: store yes")
-_DANGEROUS = re.compile(r"^Dangerous builds\s*=\s*(\d+)")
-_CRASH = re.compile("|".join(CRASH_PATTERNS), re.MULTILINE)
-
-
-@dataclass
-class LogScan:
-    """What one LAMMPS log says about how its run went.
-
-    Attributes
-    ----------
-    name : str
-        The log (path or label).
-    errors, warnings : list of str
-        Lines starting with ``ERROR`` / ``WARNING`` (LAMMPS's, the decks', fix pfsph/check's).
-    crashes : list of str
-        Lines of the MPI launcher or the shell that mean the process died (:data:`CRASH_PATTERNS`).
-    nonfinite : list of str
-        Thermo rows holding a NaN or infinite value (``"step N: KEY = nan, ..."``).
-    lost : list of str
-        ``Lost atoms`` lines and falls of the ``Atoms`` thermo column (not in a log of the wall
-        store, ``fix pfsph/wall/active ... store yes``, whose Atoms column counts held atoms).
-    runs_started, runs_finished : int
-        Thermo headers (one per ``run``) and ``Loop time`` lines.
-    first_step, last_step : int or None
-        The first and the last thermo step.
-    complete : bool
-        Whether the log ends with LAMMPS's ``Total wall time`` line.
-    dangerous_builds : int
-        Sum of the ``Dangerous builds`` counts of the runs.
-    """
-
-    name: str = ""
-    errors: list = field(default_factory=list)
-    warnings: list = field(default_factory=list)
-    crashes: list = field(default_factory=list)
-    nonfinite: list = field(default_factory=list)
-    lost: list = field(default_factory=list)
-    runs_started: int = 0
-    runs_finished: int = 0
-    first_step: int | None = None
-    last_step: int | None = None
-    complete: bool = False
-    dangerous_builds: int = 0
-
-
-def _number(token: str) -> float | None:
-    try:
-        return float(token)  # also 'nan', '-nan', 'inf', '-inf' as printed by C's printf
-    except ValueError:
-        return None
-
-
-def scan_log_text(text: str, name: str = "") -> LogScan:
-    """Scan the text of a LAMMPS log (or its screen output); see :class:`LogScan`."""
-    scan = LogScan(name=name)
-    keys = None
-    atoms = None
-    held_only = False
-    for line in text.splitlines():
-        if _WALL_STORE.match(line):
-            held_only = True
-            continue
-        if _ERROR.match(line):
-            scan.errors.append(line.strip())
-            continue
-        if _WARNING.match(line):
-            scan.warnings.append(line.strip())
-            if _LOST.search(line):
-                scan.lost.append(line.strip())
-            continue
-        if _CRASH.search(line):
-            scan.crashes.append(line.strip())
-            continue
-        if _TOTAL.match(line):
-            scan.complete = True
-            continue
-        m = _DANGEROUS.match(line)
-        if m:
-            scan.dangerous_builds += int(m.group(1))
-            continue
-        if _HEADER.match(line):
-            keys = line.split()
-            scan.runs_started += 1
-            continue
-        if _LOOP.match(line):
-            scan.runs_finished += 1
-            keys = None
-            continue
-        if keys is None:
-            continue
-        tokens = line.split()
-        if len(tokens) != len(keys):
-            continue
-        values = [_number(t) for t in tokens]
-        if any(v is None for v in values):
-            continue  # a message printed between thermo rows
-        row = dict(zip(keys, values))
-        step = row["Step"]
-        if math.isfinite(step):
-            step = int(step)
-            scan.first_step = step if scan.first_step is None else scan.first_step
-            scan.last_step = step if scan.last_step is None else max(scan.last_step, step)
-        bad = [k for k, v in row.items() if not math.isfinite(v)]
-        if bad:
-            scan.nonfinite.append(f"step {tokens[0]}: " + ", ".join(f"{k} = {row[k]:g}" for k in bad))
-        if "Atoms" in row and math.isfinite(row["Atoms"]) and not held_only:
-            if atoms is not None and row["Atoms"] < atoms:
-                scan.lost.append(f"step {tokens[0]}: Atoms fell from {atoms:g} to {row['Atoms']:g}")
-            atoms = row["Atoms"]
-    return scan
-
-
-def scan_log(path) -> LogScan:
-    """Scan a LAMMPS log file; see :class:`LogScan`."""
-    path = Path(path)
-    if not path.is_file():
-        raise LogError(f"log file {str(path)!r} does not exist")
-    return scan_log_text(path.read_text(encoding="utf-8", errors="replace"), name=str(path))
-
-
 @dataclass(frozen=True)
 class Verdict:
     """The class of one run and why.
@@ -317,9 +185,9 @@ def classify_run(logs=(), exit_code=None, quantity=None, reference=None, toleran
     if failed:
         return Verdict(FAILED, tuple(failed), tuple(inaccurate + notes), last_step)
     if inaccurate:
-        warned = [w for w in inaccurate if _WARNING.match(w)]
+        warned = [w for w in inaccurate if WARNING_LINE.match(w)]
         if len(warned) > 1:  # the first warning line stands for the others
-            inaccurate = [_first(warned, " such warnings")] + [w for w in inaccurate if not _WARNING.match(w)]
+            inaccurate = [_first(warned, " such warnings")] + [w for w in inaccurate if not WARNING_LINE.match(w)]
         return Verdict(INACCURATE, tuple(inaccurate), tuple(notes), last_step)
     within = ""
     if reference is not None and tolerance is not None:

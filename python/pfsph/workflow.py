@@ -30,8 +30,9 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import MissingFileError, ParameterError
+from .errors import MissingFileError, ParameterError, check_inclination
 from .params import NUMBER_DENSITY, s_sf_for_theta
+from .scene.options import droplet_option_names
 
 #: the campaigns, in the order they are listed
 CAMPAIGNS = ("critical", "sliding")
@@ -94,16 +95,6 @@ class Run:
     def name(self) -> str:
         """``<campaign>/<key>``: the ``name`` column of the results table."""
         return f"{self.campaign}/{self.key}"
-
-
-def check_inclination(alpha) -> float:
-    """An inclination in degrees, 0 < alpha <= 90 (a wall steeper than vertical is a ceiling)."""
-    a = float(alpha)
-    if not math.isfinite(a) or a <= 0.0:
-        raise ParameterError(f"inclination alpha must be > 0 deg, got {alpha!r}")
-    if a > 90.0:
-        raise ParameterError(f"inclination alpha must be <= 90 deg (a vertical wall), got {alpha!r}")
-    return a
 
 
 def grid(config: dict, size: str, campaign: str | None = None) -> list[Run]:
@@ -396,22 +387,6 @@ class WallRun:
         return model_set(self.params)
 
 
-def scene_droplet_options() -> set:
-    """The option names (``dest``) of ``pfsph scene droplet``, from the command's own parser."""
-    import argparse
-
-    from .cli import build_parser
-
-    def sub(parser, name):
-        for action in parser._actions:
-            if isinstance(action, argparse._SubParsersAction) and name in action.choices:
-                return action.choices[name]
-        raise ParameterError(f"pfsph has no {name!r} command")
-
-    droplet = sub(sub(build_parser(), "scene"), "droplet")
-    return {a.dest for a in droplet._actions if a.option_strings and a.dest != "help"}
-
-
 def scene_arguments(options) -> list:
     """``pfsph scene droplet`` arguments of ``(name, value)`` pairs: ``--name value``; a true flag alone."""
     args = []
@@ -515,7 +490,7 @@ def wall_grid(config: dict, campaign: str, size: str) -> list:
                     raise ParameterError(f"{at}: scene option {opt!r} is set by the size (box, lz, "
                                          "wall_thickness, gap, prewet), not by a wall")
             if scene:
-                known_options = known_options or scene_droplet_options()
+                known_options = known_options or droplet_option_names()
                 unknown = sorted(set(scene) - known_options)
                 if unknown:
                     raise ParameterError(f"{at}: wall {wname!r}: {', '.join(unknown)} is no option of pfsph scene "

@@ -40,9 +40,8 @@ import time
 from pathlib import Path
 
 from pfsph.plugin import lammps_environment
-from pfsph.run import STEP_RE, lmp_command
-
-WALL_RE = re.compile(r"Total wall time: (\d+):(\d+):(\d+)")
+from pfsph.lammps_log import THERMO_STEP, scan_log_text, total_wall_seconds
+from pfsph.run import lmp_command
 
 
 def parse_args(argv=None):
@@ -176,7 +175,7 @@ def run_lammps(args, deck, workdir, variables, restart, attempt):
         log.flush()
         if line.startswith("ERROR"):
             errors.append(line.strip())
-        m = STEP_RE.match(line)
+        m = THERMO_STEP.match(line)
         if m:
             step = int(m.group(1))
             first = step if first is None else first
@@ -208,8 +207,8 @@ def earlier_attempts(workdir: Path, attempt: int) -> list:
         if log is not None:
             if isinstance(entry.get("start"), (int, float)):
                 cost["wall_s"] = round(max(0.0, log.stat().st_mtime - entry["start"]), 3)
-            steps = [int(m.group(1)) for m in map(STEP_RE.match, log.read_text(errors="replace").splitlines()) if m]
-            cost["steps_run"] = max(steps) - min(steps) if steps else 0
+            scan = scan_log_text(log.read_text(errors="replace"))
+            cost["steps_run"] = scan.last_step - scan.first_step if scan.last_step is not None else 0
         out.append(cost)
     return out
 
@@ -289,7 +288,7 @@ def main(argv=None):
     wall_before = sum(c["wall_s"] or 0.0 for c in before)
     steps_before = sum(c["steps_run"] or 0 for c in before)
     log_text = (workdir / log_name).read_text(errors="replace") if (workdir / log_name).is_file() else ""
-    m = WALL_RE.search(log_text)
+    lammps_wall = total_wall_seconds(log_text)
     counts = count_atoms(args.data) if args.data else {}
     record = {k: _value(v) for k, v in (item.split("=", 1) for item in args.meta)}
     record.update({
@@ -304,7 +303,7 @@ def main(argv=None):
         "wall_s": round(wall + wall_before, 3),
         "wall_s_last_attempt": round(wall, 3),
         "earlier_attempts": before,
-        "lammps_wall_s": 3600 * int(m.group(1)) + 60 * int(m.group(2)) + int(m.group(3)) if m else None,
+        "lammps_wall_s": int(lammps_wall) if lammps_wall is not None else None,
         "cores": args.ranks,
         "deck": deck.name,
         "host": os.uname().nodename,

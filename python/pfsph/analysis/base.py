@@ -6,7 +6,11 @@
   ``self.n_frames`` (floats NaN, counts 0) and written at ``[self._frame_index]``: 1-D for a
   scalar per frame, 2-D ``(n_frames, k)`` for a vector.  Each analysis lists them, in table
   order, in its ``PER_FRAME``.
-* **Summaries** (means, fits, last-frame maps) are computed in ``_conclude``.
+* **Summaries** (means, fits, last-frame maps) are computed in ``_conclude``; the numbers of the
+  run, JSON-ready, come from the analysis's ``_summary()`` and land in ``results.summary``, with
+  ``frames`` (how many were analyzed) and ``units`` (:attr:`DropAnalysis.UNITS`).  That dict is
+  what ``pfsph analyze`` prints and what a campaign's row takes: every analysis has it, and
+  nothing else is picked out of ``results`` by its callers.
 * **Frames and times**: ``self.frames`` and ``self.times`` (``ts.time``, model units), kept by
   :class:`~MDAnalysis.analysis.base.AnalysisBase`; no analysis stores its own copy.
 * :meth:`DropAnalysis.table`: one row per frame for CSV output, ``frame``, ``time``, then every
@@ -68,6 +72,8 @@ class DropAnalysis(AnalysisBase):
 
     #: the per-frame results, in table order (:class:`PerFrame`)
     PER_FRAME: tuple = ()
+    #: the units of the numbers of ``results.summary``
+    UNITS: str = "model units (h = m = 1)"
 
     def __init__(self, atoms, fluid=FLUID_SELECTION, wall=None, wall_required=False, verbose=False):
         super().__init__(atoms.universe.trajectory, verbose=verbose)
@@ -86,6 +92,16 @@ class DropAnalysis(AnalysisBase):
         for col in self.PER_FRAME:
             shape = (self.n_frames, len(col.columns)) if col.columns else (self.n_frames,)
             self.results[col.name] = np.full(shape, np.nan if col.dtype is float else 0, dtype=col.dtype)
+
+    def run(self, start=None, stop=None, step=None, frames=None, verbose=None, **kwargs):
+        """Analyze the frames (MDAnalysis's ``run``), then put the run's numbers in ``results.summary``."""
+        super().run(start=start, stop=stop, step=step, frames=frames, verbose=verbose, **kwargs)
+        self.results.summary = {"frames": int(self.n_frames), "units": self.UNITS, **self._summary()}
+        return self
+
+    def _summary(self) -> dict:
+        """The numbers of the run, JSON-ready (every analysis gives its own)."""
+        raise NotImplementedError(f"{type(self).__name__} has no _summary()")
 
     def _store(self, values):
         """Write this frame's entry of every per-frame result named in ``values`` (a mapping)."""

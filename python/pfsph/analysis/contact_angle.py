@@ -378,11 +378,13 @@ class ContactAngle(DropAnalysis):
     results.theta_sections : numpy.ndarray, shape (n_frames, 4)
         The four section angles, order +x, -x, +y, -y about ``downhill_deg``, degrees.
     results.summary : dict
-        ``{name: {"mean": ..., "std": ...}}`` over frames of each angle of :data:`SUMMARY_ANGLES`, degrees.
+        ``{name: {"mean": ..., "std": ...}}`` over frames of each angle of :data:`SUMMARY_ANGLES`, the
+        ``last`` frame's angles and its ``last_sections``, degrees (and ``frames``, ``units``).
 
     Frame indices and times are ``self.frames`` and ``self.times``.
     """
 
+    UNITS = "degrees"
     PER_FRAME = tuple(PerFrame(name) for name in (
         "theta_cap", "theta_cap_err", "theta_mean", "theta_std", "theta_advancing", "theta_receding",
         "theta_max", "theta_min", "base")) + (
@@ -396,8 +398,9 @@ class ContactAngle(DropAnalysis):
     def _single_frame(self):
         self._store(measure_contact_angle(self.fluid, self.wall, self._ts.dimensions[:3], **self._options))
 
-    def _conclude(self):
-        self.results.summary = {
-            key: {"mean": float(np.mean(self.results[key])), "std": float(np.std(self.results[key]))}
-            for key in SUMMARY_ANGLES
-        }
+    def _summary(self):
+        r = self.results
+        return {**{key: {"mean": float(np.mean(r[key])), "std": float(np.std(r[key]))} for key in SUMMARY_ANGLES},
+                "last": {k: r[k][-1] for k in ("theta_cap", "theta_cap_err", "theta_mean", "theta_std",
+                                               "theta_advancing", "theta_receding", "theta_max", "theta_min")},
+                "last_sections": r.theta_sections[-1]}

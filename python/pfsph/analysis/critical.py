@@ -39,6 +39,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
+from MDAnalysis.analysis.results import Results
 
 from ..errors import LogError, MissingFileError, ParameterError
 from ..params import CALIBRATED, NUMBER_DENSITY, PAPER
@@ -452,11 +453,18 @@ class CriticalDrop:
     tilt_blocks: int
     warnings: list = field(default_factory=list)
 
-    def summary(self):
-        """The result as a JSON-ready dict (units in ``units``)."""
-        out = asdict(self)
-        out["units"] = "lengths h, angles degrees, model units (h = m = 1)"
-        return out
+    #: the units of the numbers of ``results.summary``
+    UNITS = "lengths h, angles degrees, model units (h = m = 1)"
+
+    @property
+    def results(self) -> Results:
+        """``results.summary``: the numbers of the run, JSON-ready, with ``units``, as every analysis has them.
+
+        A critical-drop run is measured from the files its deck writes (the track, the ONSET lines, the
+        dump at each onset), not frame by frame, so this is no :class:`~pfsph.analysis.base.DropAnalysis`;
+        its numbers have the same shape.
+        """
+        return Results(summary={**asdict(self), "units": self.UNITS})
 
 
 def _setup_value(setup, key, given, default, cast=float):

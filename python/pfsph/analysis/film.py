@@ -70,6 +70,7 @@ class FilmAnalysis(DropAnalysis):
         Cell centres in x and the y-averaged thickness of the last frame, h.
     """
 
+    UNITS = "h"
     PER_FRAME = (PerFrame("n_film", int), PerFrame("n_drop", int), PerFrame("n_stray", int), PerFrame("n_leak", int),
                  PerFrame("film_fraction"), PerFrame("mean_thickness"), PerFrame("median_thickness"),
                  PerFrame("max_thickness"), PerFrame("coverage"), PerFrame("trail_fraction"),
@@ -126,3 +127,9 @@ class FilmAnalysis(DropAnalysis):
         nx = self._map.shape[0]
         self.results.profile_x = (np.arange(nx) + 0.5) * self._lx / nx
         self.results.profile = self._map.mean(axis=1)
+
+    def _summary(self):
+        r = self.results
+        return {**{k: r[k][-1] for k in ("film_fraction", "mean_thickness", "median_thickness", "max_thickness",
+                                         "coverage", "trail_fraction", "n_leak")},
+                "profile_x": r.profile_x, "profile": r.profile}

@@ -36,7 +36,7 @@ split into two or more patches; the film is **broken** when ``confirm`` frames i
 * ``confirm`` = 2 frames: one frame below the threshold is not yet a breakup.
 
 Times: with ``fix pfsph/dt`` the time step varies; give the frame times from the run's log
-(:func:`pfsph.analysis.sliding.log_times`), else the times are the dump's step numbers.
+(:func:`pfsph.lammps_log.step_times`), else the times are the dump's step numbers.
 """
 
 from __future__ import annotations
@@ -214,7 +214,7 @@ class FilmStability(DropAnalysis):
     confirm : int, optional
         Broken frames in a row that make a breakup.
     times : array_like, optional
-        Time of each analyzed frame (:func:`pfsph.analysis.sliding.log_times`); they replace
+        Time of each analyzed frame (:func:`pfsph.lammps_log.step_times`); they replace
         ``self.times`` at the end.  Default: ``ts.time`` (for a dump, the step number).
 
     Attributes
@@ -289,7 +289,9 @@ class FilmStability(DropAnalysis):
         r.breakup_frame, r.breakup_time = breakup(r.broken, self.times, self._confirm)
         r.verdict = STABLE if r.breakup_frame is None else BROKEN
         r.wet_map = self._wet
-        r.summary = self.summary_dict()
+
+    def _summary(self):
+        return self.summary_dict()
 
     def summary_dict(self):
         """The numbers of the run, JSON-ready.
@@ -356,13 +358,14 @@ def analyze_run(dumps, logs=None, *, start=None, stop=None, step=None, verbose=F
     FilmStability
         After ``run()``; ``results.summary`` holds the numbers, plus ``joined`` and ``time_source``.
     """
-    from .sliding import log_times, open_run
+    from ..lammps_log import step_times
+    from .sliding import open_run
 
     u, joined = open_run(dumps)
     times = None
     if logs:
         steps = [ts.data["step"] for ts in u.trajectory[slice(start, stop, step)]]
-        times = log_times(logs, steps)
+        times = step_times(logs, steps)
     run = FilmStability(u, times=times, verbose=verbose, **kwargs).run(start=start, stop=stop, step=step)
     run.results.summary["joined"] = joined
     run.results.summary["time_source"] = "log" if logs else "dump steps (no log)"

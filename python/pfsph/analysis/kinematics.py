@@ -60,7 +60,7 @@ class DropKinematics(DropAnalysis):
     window : float, optional
         Velocity window, time units (default: a fifth of the analyzed span).
     times : array_like, optional
-        Time of each analyzed frame, model units (e.g. :func:`pfsph.dumpio.step_times`
+        Time of each analyzed frame, model units (e.g. :func:`pfsph.lammps_log.step_times`
         from the LAMMPS log, needed when ``fix pfsph/dt`` varies the time step, since a
         dump's ``ts.time`` is then step times a fixed dt).  At the end of the run these
         times replace ``self.times``, the one place every result and the table take
@@ -93,6 +93,7 @@ class DropKinematics(DropAnalysis):
         Slope of a fit of the centre of mass along the motion over all frames, h per time unit.
     """
 
+    UNITS = "h, model time"
     PER_FRAME = (PerFrame("com", float, ("com_x", "com_y", "com_z")), PerFrame("front"), PerFrame("rear"),
                  PerFrame("n_drop", int), PerFrame("velocity_front"), PerFrame("velocity_com"),
                  PerFrame("velocity_rear"))
@@ -146,6 +147,11 @@ class DropKinematics(DropAnalysis):
         fit = stats.linregress(t, r.front)
         r.mean_velocity, r.mean_velocity_err = float(fit.slope), float(fit.stderr)
         r.mean_velocity_com = float(stats.linregress(t, s).slope)
+
+    def _summary(self):
+        r = self.results
+        return {k: r[k] for k in ("window", "v_max", "t_v_max", "mean_velocity", "mean_velocity_err",
+                                  "mean_velocity_com")}
 
 
 #: Default band of the plateau: windowed velocities within this fraction of the plateau velocity.

@@ -54,7 +54,7 @@ data file): heights (contact line, film cut, film) are measured above the wall u
 not above the highest wall particle.
 
 Times: with ``fix pfsph/dt`` the time step varies; give the times of the dump's frames
-(:func:`log_times` reads them from the run's logs).  A run resumed from a restart writes a second
+(:func:`~pfsph.lammps_log.step_times` reads them from the run's logs).  A run resumed from a restart writes a second
 dump: :func:`join_dumps` joins the dumps of one run by step.
 """
 
@@ -67,7 +67,8 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from ..dumpio import _HEADER, open_dump
-from ..errors import DumpError, FilmOnlyError, LogError, ParameterError
+from ..errors import DumpError, FilmOnlyError, ParameterError, check_inclination
+from ..lammps_log import step_times
 from ..params import CALIBRATED, PAPER
 from ..units import PAPER_UNITS
 from . import dimensionless
@@ -81,17 +82,6 @@ ELONGATED_ASPECT = 1.5
 CORNER_RATIO = 0.7
 #: the shapes :func:`classify_footprint` knows
 SHAPES = ("round", "cornered", "elongated")
-
-
-def check_inclination(alpha):
-    """``alpha`` in degrees as a float, or a ParameterError unless it lies in [0, 90]."""
-    try:
-        a = float(alpha)
-    except (TypeError, ValueError):
-        raise ParameterError(f"inclination alpha must be a number of degrees, got {alpha!r}") from None
-    if not (math.isfinite(a) and 0.0 <= a <= 90.0):
-        raise ParameterError(f"inclination alpha must lie in [0, 90] degrees, got {alpha!r}")
-    return a
 
 
 # ----------------------------------------------------------------------------- footprint
@@ -248,95 +238,6 @@ def join_dumps(paths, out):
     return {"out": str(out), "frames": frames, "dropped": dropped, "sources": sources}
 
 
-def _thermo(path):
-    """``(step, time)`` pairs of every thermo line of a log with ``Step`` and ``Time`` columns.
-
-    Read line by line, not with ``lammps.formats.LogFile``, which keeps a run only once its
-    ``Loop time`` line is written: the last run of a killed log would be lost.  A thermo block is
-    the lines after a ``Step ...`` header that hold one number per column; a line cut off by the
-    kill is not one; a ``WARNING:`` line between two of them (fix pfsph/check's leak warnings) is
-    skipped and does not end the block.
-    """
-    from ..dumpio import _existing_file
-
-    path = _existing_file(path, "log file", LogError)
-    pairs, cols, headers = [], None, 0
-    with open(path, encoding="utf-8", errors="replace") as fh:
-        for line in fh:
-            words = line.split()
-            if words[:1] == ["Step"]:
-                headers += 1
-                cols = (words.index("Step"), words.index("Time"), len(words)) if "Time" in words else None
-                continue
-            if cols is None:
-                continue
-            if words[:1] == ["WARNING:"]:  # a fix's warning printed between two thermo lines
-                continue
-            if len(words) != cols[2]:
-                cols = None
-                continue
-            try:
-                pairs.append((int(float(words[cols[0]])), float(words[cols[1]])))
-            except ValueError:
-                cols = None
-    if not pairs:
-        what = "lacks a 'Time' thermo column (use thermo_style custom step time ...)" if headers else \
-            "holds no thermo output"
-        raise LogError(f"log {str(path)!r} {what}")
-    return pairs
-
-
-def log_times(logs, steps):
-    """Times of dump steps from the ``Step`` and ``Time`` thermo columns of one or more logs of one run.
-
-    With ``fix pfsph/dt`` the time step varies, so the dump's step numbers are not times.  The logs
-    of a run resumed from a restart overlap at the steps after the restart; the later log (in
-    the order given) wins.  A log cut off by a kill is read up to its last whole line.
-
-    Parameters
-    ----------
-    logs : str or Path, or a sequence of them
-        LAMMPS logs with ``thermo_style custom step time ...``.
-    steps : array_like
-        Dump step numbers.
-
-    Returns
-    -------
-    numpy.ndarray
-        Times, model units, linearly interpolated between thermo lines.
-
-    Raises
-    ------
-    LogError
-        A log without thermo lines or a Time column, or a dump step outside the logs' steps or in a
-        gap between their thermo lines longer than the longest interval of any one log (a log
-        that does not cover the dump).
-    """
-    if isinstance(logs, (str, Path)):
-        logs = [logs]
-    table, longest = {}, 0
-    for log in logs:
-        pairs = _thermo(log)
-        table.update(pairs)
-        steps_of_log = np.unique([s for s, _ in pairs])
-        if steps_of_log.size > 1:
-            longest = max(longest, int(np.diff(steps_of_log).max()))
-    step = np.array(sorted(table), dtype=float)
-    time = np.array([table[s] for s in sorted(table)])
-    steps = np.asarray(steps, dtype=float)
-    if steps.size and (steps.min() < step.min() or steps.max() > step.max()):
-        raise LogError(f"dump steps {steps.min():g}..{steps.max():g} are outside the logs' "
-                       f"{step.min():g}..{step.max():g}")
-    if steps.size and step.size > 1:
-        k = np.clip(np.searchsorted(step, steps), 1, step.size - 1)
-        gap = step[k] - step[k - 1]
-        if longest and np.any(gap > longest):
-            bad = steps[gap > longest][0]
-            raise LogError(f"dump step {bad:g} lies in a gap of {gap.max():g} steps between the logs' thermo lines "
-                           "(a log of the run is missing?)")
-    return np.interp(steps, step, time)
-
-
 def open_run(dumps, workdir=None):
     """A Universe of the dump(s) of one sliding run: one dump opened as it is, several joined first.
 
@@ -387,7 +288,7 @@ class SlidingDrop(DropAnalysis):
     density : float, optional
         Mass density rho = number density (m = 1), 1/h^3.
     times : array_like, optional
-        Time of each analyzed frame (:func:`log_times`); they replace ``self.times`` at the end.
+        Time of each analyzed frame (:func:`~pfsph.lammps_log.step_times`); they replace ``self.times`` at the end.
         Default: ``ts.time``, which for a dump is the step number.
     window : float, optional
         Velocity window, time units (default an eighth of the analyzed span).
@@ -535,14 +436,14 @@ class SlidingDrop(DropAnalysis):
             r.plateau = None
             r.v_front = r.v_front_err = r.v_com = r.v_com_err = float("nan")
             self._plateau_frames = np.array([], int)
-            r.summary = self.spread_summary()
+            self._spread = True
             return
         if t.size < 3 or ok.sum() < 3 or not r.window > 0:
             raise ParameterError(f"a sliding drop needs at least 3 frames with a contact line over a time span; "
                                  f"got {int(ok.sum())} of {t.size} frames over {span:g} time units")
         if np.any(np.diff(t) <= 0):
             raise ParameterError("frame times must increase strictly; give the times from the log "
-                                 "(log_times), not a constant")
+                                 "(pfsph.lammps_log.step_times), not a constant")
         r.velocity_front[ok] = window_velocity(t[ok], r.front[ok], r.window)
         r.velocity_com[ok] = window_velocity(t[ok], r.com[ok, 0], r.window)
         track = r.com[ok, 0] if self._detect == "com" else r.front[ok]
@@ -556,7 +457,9 @@ class SlidingDrop(DropAnalysis):
         if r.plateau.found:
             r.v_front, r.v_front_err = fit_velocity(t[idx], r.front[idx])
             r.v_com, r.v_com_err = fit_velocity(t[idx], r.com[idx, 0])
-        r.summary = self.summary_dict()
+
+    def _summary(self):
+        return self.spread_summary() if getattr(self, "_spread", False) else self.summary_dict()
 
     # ------------------------------------------------------------------------- numbers of the run
 
@@ -690,7 +593,7 @@ def analyze_run(dumps, logs=None, *, alpha, mu, start=None, stop=None, step=None
     dumps : str or Path, or a sequence of them
         The run's dump(s) (several after a resume: joined by :func:`join_dumps`).
     logs : str or Path, or a sequence of them, optional
-        The run's log(s), for the frame times (:func:`log_times`).  Without one the times are the
+        The run's log(s), for the frame times (:func:`~pfsph.lammps_log.step_times`).  Without one the times are the
         dump's step numbers, so velocities are per step: give the logs for Ca and Re.
     alpha, mu : float
         Inclination (degrees) and viscosity of the run.
@@ -710,7 +613,7 @@ def analyze_run(dumps, logs=None, *, alpha, mu, start=None, stop=None, step=None
     times = None
     if logs:
         steps = [ts.data["step"] for ts in u.trajectory[slice(start, stop, step)]]
-        times = log_times(logs, steps)
+        times = step_times(logs, steps)
     run = SlidingDrop(u, alpha=alpha, mu=mu, times=times, verbose=verbose, **kwargs).run(start=start, stop=stop,
                                                                                          step=step)
     run.results.summary["joined"] = joined

@@ -341,6 +341,10 @@ class Structure(DropAnalysis):
             self.results[f"{name}_mean"] = float(np.mean(v))
             self.results[f"{name}_sem"] = float(np.std(v, ddof=1) / np.sqrt(len(v))) if len(v) > 1 else np.nan
 
+    def _summary(self):
+        return {k: self.results[k] for k in ("r_peak", "g_peak", "r_min", "g_min", "cutoff", "q4_mean", "q4_sem",
+                                             "q6_mean", "q6_sem")}
+
 
 class RestMSD(DropAnalysis):
     """Mean-square displacement of fluid particles from unwrapped dump positions.
@@ -381,6 +385,9 @@ class RestMSD(DropAnalysis):
         self.results.lag = np.arange(self.n_frames) * step
         self.results.msd = values
         self.results.update(diffusion(self.results.lag, values, self.fit_from))
+
+    def _summary(self):
+        return {k: self.results[k] for k in ("D", "D_err", "msd_end", "plateau_ratio")}
 
 
 class Pairing(DropAnalysis):
@@ -433,6 +440,9 @@ class Pairing(DropAnalysis):
         r.update({"spacing": self.spacing, "threshold": self.fraction * self.spacing,
                   "nn_min_all": float(np.min(r.nn_min)), "paired_max": float(np.max(r.paired_fraction)),
                   "paired_last": float(r.paired_fraction[-1])})
+
+    def _summary(self):
+        return {k: self.results[k] for k in ("spacing", "threshold", "nn_min_all", "paired_max", "paired_last")}
 
 
 def select_interior(atoms, depth, fluid=FLUID_SELECTION):

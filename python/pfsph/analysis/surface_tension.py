@@ -164,3 +164,8 @@ class SurfaceTension(DropAnalysis):
         self.results.sigma_mean = float(np.mean(self.results.sigma))
         self.results.sigma_std = float(np.std(self.results.sigma))
         self.results.pressure_mean = float(np.mean(self.results.pressure))
+
+    def _summary(self):
+        r = self.results
+        return {"sigma_mean": r.sigma_mean, "sigma_std": r.sigma_std, "pressure_mean": r.pressure_mean,
+                "radius": r.radius[-1], "r_v": r.r_v[-1]}

@@ -10,8 +10,8 @@
 
 import numpy as np
 
-from ..params import NUMBER_DENSITY, include_path
-from ..run import find_deck
+from ..params import NUMBER_DENSITY
+from ..decks import find_deck, include_path
 from ..errors import check_positive
 from .core import FLUID, Scene
 
