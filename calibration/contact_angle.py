@@ -25,6 +25,7 @@ import numpy as np
 
 from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
 from pfsph.dumpio import data_atom_count
+from pfsph.params import CALIBRATED, NUMBER_DENSITY, PAPER_LITERAL
 
 PATHS = CampaignPaths.beside(__file__)
 
@@ -34,8 +35,8 @@ UP = "0.001 0.005 0.01 0.02 0.03 0.04 0.05"
 
 #: held until stationary: chunks of 1000 steps until the centre-of-mass height moves < 0.002 h, at most 12
 STATIONARY = {"hold": 1000, "maxchunks": 12, "tol": 0.002}
-#: the calibrated s_ff (slab sigma = 0.25) and g for that sigma (Bo = 1)
-CALIBRATED = {"s": 0.078, "sigma": 0.25}
+#: the deck variables of the calibrated set: its s_ff, and its slab sigma for g (Bo = 1)
+CALIBRATED_VARS = {"s": CALIBRATED.s_ff, "sigma": CALIBRATED.sigma}
 
 # name: scene (radius, box, wall thickness), deck variables
 CASES = {
@@ -56,78 +57,78 @@ CASES = {
                                                    "maxchunks": 8, "mu": 0.1}),
     # s_ff = 0.095: the slab surface tension 0.25 (docs/calibration.md), g for sigma = 0.25 (Bo = 1)
     "R2-const-t1-up-st-sff0.095": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.05 0.07 0.095",
-                                                      "hold": 500, "maxchunks": 8, "s": 0.095, "sigma": 0.25}),
+                                                      "hold": 500, "maxchunks": 8, "s": 0.095, "sigma": CALIBRATED.sigma}),
     "R2-const-t1-down-st-sff0.095": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.095 0.07 0.05 0.03 0.02 0.01 0.005",
-                                                        "hold": 500, "maxchunks": 8, "s": 0.095, "sigma": 0.25}),
+                                                        "hold": 500, "maxchunks": 8, "s": 0.095, "sigma": CALIBRATED.sigma}),
     # s_ff = 0.078: interpolated slab sigma = 0.25 (docs/calibration.md section 3.4), g for sigma = 0.25
     "R2-const-t1-up-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.04 0.05 0.06 0.08",
-                                                      "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
+                                                      "hold": 500, "maxchunks": 8, **CALIBRATED_VARS}),
     "R2-const-t1-down-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.06 0.05 0.04 0.03 0.02 0.01 0.005",
-                                                        "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
+                                                        "hold": 500, "maxchunks": 8, **CALIBRATED_VARS}),
     # a wall lattice of twice the fluid density (spacing 0.233 h instead of 0.294 h), constant rho 39.2
-    "R2-const-t1-dense-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
-                                                           "sigma": 0.25, "wall_density": 78.4}),
+    "R2-const-t1-dense-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.05 0.03", **CALIBRATED_VARS,
+                                                           "wall_density": 2 * NUMBER_DENSITY}),
     # a wall held above the fluid density has P_wall > 0: does its pressure keep the fluid out?
     "R2-const45-t1-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 45.0, "slist": "0.08 0.05 0.03",
-                                                       "s": 0.078, "sigma": 0.25}),
+                                                       **CALIBRATED_VARS}),
     "R2-const42-t1-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 42.0, "slist": "0.08 0.05 0.03",
-                                                       "s": 0.078, "sigma": 0.25}),
+                                                       **CALIBRATED_VARS}),
     # between the two: a slightly over-dense wall with a stronger s_sf
     "R2-const40-t1-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 40.0,
-                                                       "slist": "0.12 0.10 0.08 0.06 0.04", "s": 0.078, "sigma": 0.25}),
+                                                       "slist": "0.12 0.10 0.08 0.06 0.04", **CALIBRATED_VARS}),
     "R2-const41-t1-down-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0,
-                                                       "slist": "0.12 0.10 0.08 0.06 0.04", "s": 0.078, "sigma": 0.25}),
+                                                       "slist": "0.12 0.10 0.08 0.06 0.04", **CALIBRATED_VARS}),
     "R2-const41-t1-up-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0,
-                                                     "slist": "0.04 0.06 0.08 0.10 0.12", "s": 0.078, "sigma": 0.25}),
+                                                     "slist": "0.04 0.06 0.08 0.10 0.12", **CALIBRATED_VARS}),
     "R2.5-const41-t1-up-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant", "rhowall": 41.0,
-                                                       "slist": "0.04 0.06 0.08 0.10 0.12", "s": 0.078, "sigma": 0.25}),
+                                                       "slist": "0.04 0.06 0.08 0.10 0.12", **CALIBRATED_VARS}),
     "R2-const41-t1-up-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0,
-                                                          "slist": "0.12 0.15 0.18 0.22", "s": 0.078, "sigma": 0.25}),
+                                                          "slist": "0.12 0.15 0.18 0.22", **CALIBRATED_VARS}),
     "R2-const41-t1-up-st-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0, "slist": "0.04 0.08 0.12",
-                                                        "hold": 500, "maxchunks": 8, "s": 0.078, "sigma": 0.25}),
+                                                        "hold": 500, "maxchunks": 8, **CALIBRATED_VARS}),
     # held longer and to a tighter test (STATIONARY), both directions, the plain wall (tight up to
     # s_sf = 0.06) and the over-dense wall 41
     "R2-const-t1-up-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.04 0.05 0.06",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     "R2-const-t1-down-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.06 0.05 0.04 0.03 0.02 0.01 0.005",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     "R2-const41-t1-up-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0, "slist": "0.02 0.04 0.06 0.08 0.10 0.12",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     "R2-const41-t1-down-st2-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "rhowall": 41.0, "slist": "0.12 0.10 0.08 0.06 0.04 0.02",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     # the second resolution of the calibrated set (R = 2.5 h)
     "R2.5-const-t1-up-st2-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": "0.005 0.01 0.02 0.03 0.04 0.05 0.06",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     "R2.5-const-t1-down-st2-sff0.078": ((2.5, 14.0, 1.0), {"wall": "constant", "slist": "0.06 0.05 0.04 0.03 0.02 0.01 0.005",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     # a third resolution at the s_sf mapped onto the paper's 110, 80 (about) and 60 deg
     "R3-const-t1-up-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.01 0.03 0.06",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     "R3-const-t1-down-st2-sff0.078": ((3.0, 16.0, 1.0), {"wall": "constant", "slist": "0.06 0.03 0.01",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     # larger drops landed at s_sf = 0.06 (window 2-3 deg at R = 2-3 h): does the rise with resolution go on?
     "R3.5-const-t1-land-st2-sff0.078": ((3.5, 18.0, 1.0), {"wall": "constant", "slist": "0.06",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     "R4-const-t1-land-st2-sff0.078": ((4.0, 20.0, 1.0), {"wall": "constant", "slist": "0.06",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     # where does the plain wall stop being tight, and what angle lies there? s_sf = 0.05 ... 0.08, both ways
     "R2-const-t1-up-st2-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.05 0.06 0.07 0.08",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     "R2-const-t1-down-st2-high-sff0.078": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": "0.08 0.07 0.06 0.05",
-        **STATIONARY, **CALIBRATED}),
+        **STATIONARY, **CALIBRATED_VARS}),
     # the contact-angle windows with and without the remedy for the solid-like rest state (docs/model.md
     # section 11: fix langevin at T = 0.003, damping time 10), the same three-stage histories
     # (seed 4928, the deck's default, and a second seed 17: the spread of the windows between starts)
     **{f"R2-const-t1-{d}-st2-win{'-noise0.003' if n else ''}{'' if seed == 4928 else f'-seed{seed}'}-sff0.078": (
-        (2.0, 12.0, 1.0), {"wall": "constant", "slist": sl, **STATIONARY, **CALIBRATED, **({"noise": n} if n else {}),
+        (2.0, 12.0, 1.0), {"wall": "constant", "slist": sl, **STATIONARY, **CALIBRATED_VARS, **({"noise": n} if n else {}),
                            **({} if seed == 4928 else {"seed": seed})})
        for d, sl in (("up", "0.01 0.03 0.06"), ("down", "0.06 0.03 0.01")) for n in (0, 0.003) for seed in (4928, 17)},
     # the paper's s_ff = 0.05 at Bo = 1 with its slab sigma (0.131)
-    "R2-const-t1-up-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP, "sigma": 0.131, **STATIONARY}),
-    "R2-const-t1-down-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN, "sigma": 0.131, **STATIONARY}),
+    "R2-const-t1-up-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": UP, "sigma": PAPER_LITERAL.sigma, **STATIONARY}),
+    "R2-const-t1-down-st2-bo1": ((2.0, 12.0, 1.0), {"wall": "constant", "slist": DOWN, "sigma": PAPER_LITERAL.sigma, **STATIONARY}),
     # is a 2 h wall tight where the 1 h wall let particles in (s_ff = 0.078, s_sf = 0.08)?
-    "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", "s": 0.078,
-                                                     "sigma": 0.25}),
+    "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", **CALIBRATED_VARS,
+                                                     }),
 }
 DEFAULTS = {"s": 0.05, "sigma": 0.32, "eq": 300, "ramp": 1500, "settle": 1500, "hold": 1500, "maxchunks": 1, "tol": 0.005, "every": 100,
             "mu": 1.0}
@@ -143,7 +144,7 @@ def make_scene(work: Path, radius: float, box: float, thickness: float, wall_den
         from pfsph.scene.core import WALL
 
         kwargs = {} if wall_placement is None else {"placement": wall_placement, "seed": wall_seed}
-        wall = scene.flat_wall(box, box, thickness=thickness, density=wall_density or 39.2,
+        wall = scene.flat_wall(box, box, thickness=thickness, density=wall_density or NUMBER_DENSITY,
                                lz=thickness + 2 * radius + 4, **kwargs)
         drop = scene.droplet(radius=radius, placement="lattice")
         placed = scene.place_droplet(wall, drop, gap=0.5)
@@ -249,9 +250,9 @@ def run_case(name: str, spec=None, table: ResultsTable = TABLE) -> None:
                "wall": variables["wall"], "direction": "down" if stages == sorted(stages, key=float, reverse=True)
                else "up", "stage": order, "s_sf": float(s), "g": g, "particles": particles, "steps_case": steps_run,
                "hold": variables["hold"], "maxchunks": variables["maxchunks"], "tol": variables["tol"], "stage_end_step": chunks.get(s, ""),
-               "mu": variables["mu"], "wall_density": wall_density or 39.2, "wall_mass": wall_mass or 1.0,
+               "mu": variables["mu"], "wall_density": wall_density or NUMBER_DENSITY, "wall_mass": wall_mass or 1.0,
                "wall_placement": wall_placement or "lattice",
-               "rhowall": variables.get("rhowall", 39.2), "noise": variables.get("noise", 0.0), "seed": variables.get("seed", 4928), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
+               "rhowall": variables.get("rhowall", NUMBER_DENSITY), "noise": variables.get("noise", 0.0), "seed": variables.get("seed", 4928), "s_ff": variables["s"], "sigma_for_g": variables["sigma"], "wall_s_case": t.seconds, "cores": cores()}
         dump = work / f"sessile.s{s}.dump"
         if status != "ok" and not dump.is_file():
             row["status"] = status

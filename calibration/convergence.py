@@ -39,6 +39,7 @@ from contact_angle import analyze_stage, make_scene  # noqa: E402
 from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores  # noqa: E402
 from pfsph.dumpio import data_atom_count  # noqa: E402
 from pfsph.errors import UsageError  # noqa: E402
+from pfsph.params import CALIBRATED, S_SF_FOR_PAPER_THETA  # noqa: E402
 from pfsph.run import LammpsRunError  # noqa: E402
 from pfsph.stability import classify_run  # noqa: E402
 from pfsph.workflow import fluid_particles, load_config, wall_particles  # noqa: E402
@@ -46,14 +47,16 @@ from pfsph.workflow import fluid_particles, load_config, wall_particles  # noqa:
 ROOT = CampaignPaths.beside(__file__).root
 PATHS = CampaignPaths(root=ROOT, name="convergence")  # results/convergence/; runs under runs/convergence/
 #: the calibrated model (s_ff for sigma = 0.25, g for Bo = 1), constant 1 h wall, as docs/calibration.md §4.5
-MODEL = {"wall": "constant", "s": 0.078, "sigma": 0.25, "mu": 1.0}
+MODEL = {"wall": "constant", "s": CALIBRATED.s_ff, "sigma": CALIBRATED.sigma, "mu": 1.0}
+#: the s_sf of the paper's 110, 80 and 60 degrees in the calibrated set
+PAPER_ANGLES_S_SF = tuple(sorted(S_SF_FOR_PAPER_THETA.values()))
 HELD = {"eq": 300, "ramp": 1500, "settle": 1500, "tol": 0.002, "every": 100}
 SIZES = {
     "smoke": {"radii": (1.5, 2.0), "s_sf": (0.06,), "holds": ((500, 1),),
               "vars": {"eq": 100, "ramp": 1000, "settle": 1000, "tol": 0.002, "every": 100}},
-    "landing": {"radii": (2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0), "s_sf": (0.01, 0.035, 0.06), "holds": ((1000, 12),),
+    "landing": {"radii": (2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0), "s_sf": PAPER_ANGLES_S_SF, "holds": ((1000, 12),),
                 "vars": HELD},
-    "hold": {"radii": (2.0,), "s_sf": (0.01, 0.035, 0.06), "holds": ((250, 12), (500, 12), (1000, 12), (2000, 12)),
+    "hold": {"radii": (2.0,), "s_sf": PAPER_ANGLES_S_SF, "holds": ((250, 12), (500, 12), (1000, 12), (2000, 12)),
              "vars": HELD},
 }
 WALL_THICKNESS = 1.0

@@ -52,15 +52,17 @@ PATHS = CampaignPaths(root=ROOT, name="films")  # results/films/; runs under run
 DECK = "film_stability.lmp"
 MU, G, SEED = 0.03, 0.0, 7
 WALL_THICKNESS = 1.0
+#: the s_sf of the paper's 110, 80 and 60 degrees in the calibrated set
+PAPER_ANGLES_S_SF = tuple(sorted(params.S_SF_FOR_PAPER_THETA.values()))
 SIZES = {
     "smoke": {"box": 4.0, "lz": 6.0, "s_sf": (0.01, 0.06), "thickness": (0.5,),
               "vars": {"relax": 400, "damp": 1.0, "steps": 800, "tmax": 0, "every": 50, "restart_every": 400}},
-    "laptop": {"box": 12.0, "lz": 8.0, "s_sf": (0.01, 0.035, 0.06, 0.08, 0.10), "thickness": (0.3, 0.5, 0.4),
+    "laptop": {"box": 12.0, "lz": 8.0, "s_sf": (*PAPER_ANGLES_S_SF, 0.08, 0.10), "thickness": (0.3, 0.5, 0.4),
                "vars": {"relax": 400, "damp": 1.0, "steps": 60000, "tmax": 400, "every": 200,
                         "restart_every": 2000},
                # the map's boundary again with another seed (film lattice and velocity noise): how the
                # verdicts and breakup times move with the start
-               "repeat": {"seed": 8, "s_sf": (0.01, 0.035, 0.06), "thickness": (0.4, 0.5)}},
+               "repeat": {"seed": 8, "s_sf": PAPER_ANGLES_S_SF, "thickness": (0.4, 0.5)}},
 }
 #: the paper's angle of each calibrated s_sf (the inverse of pfsph.params.S_SF_FOR_PAPER_THETA)
 THETA_OF = {s: theta for theta, s in params.S_SF_FOR_PAPER_THETA.items()}

@@ -36,15 +36,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import contact_angle as ca  # noqa: E402  (the stage runner and the measurement of the contact-angle table)
 from pfsph.campaign import ResultsTable  # noqa: E402
+from pfsph.params import NUMBER_DENSITY, PAPER_LITERAL  # noqa: E402
 
 TABLE = ResultsTable(ca.PATHS.results / "low_angles.csv")
 
-HELD = {**ca.STATIONARY, **ca.CALIBRATED}
-FINE = {"wall_density": 78.4, "wall_mass": 0.5}
+HELD = {**ca.STATIONARY, **ca.CALIBRATED_VARS}
+FINE = {"wall_density": 2 * NUMBER_DENSITY, "wall_mass": 0.5}
 REP = {"rep": 10, "rrep": 0.25}
-FINE_UP = "0.025 0.03 0.0325 0.035 0.0375 0.04 0.045"
+FINE_UP = "0.025 0.03 0.0325 0.035 0.0375 0.04 0.045"  # literal: the fine wall's own s_sf sweep
 #: the paper's s_ff = 0.05 with its slab sigma (0.131) choosing g for Bo = 1, the summed wall
-PAPER_SUMMED = {"wall": "summed", "s": 0.05, "sigma": 0.131, **ca.STATIONARY}
+PAPER_SUMMED = {"wall": "summed", "s": PAPER_LITERAL.s_ff, "sigma": PAPER_LITERAL.sigma, **ca.STATIONARY}
 
 R2 = (2.0, 12.0, 1.0)
 R25 = (2.5, 14.0, 1.0)
@@ -54,8 +55,8 @@ CASES = {
     # across the band 0.06-0.078 where the mean-field Young equation puts 60 deg to complete wetting
     "R2-fine-up": (R2, {"wall": "constant", "slist": FINE_UP, **FINE, **HELD}),
     # receding from the last tight stage of R2-fine-up (0.0375: fluid in the top-layer hollows only)
-    "R2-fine-down": (R2, {"wall": "constant", "slist": "0.0375 0.035 0.0325 0.03 0.025", **FINE, **HELD}),
-    "R2.5-fine-up": (R25, {"wall": "constant", "slist": "0.025 0.03 0.035 0.0375 0.04", **FINE, **HELD}),
+    "R2-fine-down": (R2, {"wall": "constant", "slist": "0.0375 0.035 0.0325 0.03 0.025", **FINE, **HELD}),  # literal: a sweep
+    "R2.5-fine-up": (R25, {"wall": "constant", "slist": "0.025 0.03 0.035 0.0375 0.04", **FINE, **HELD}),  # literal: a sweep
     # the paper's literal wall at its own s_ff, up to the paper's 40 and 25 deg s_sf (0.04, 0.05)
     "R2-summed-paper-up": (R2, {"slist": "0.01 0.02 0.03 0.04 0.05", **PAPER_SUMMED}),
     "R2-summed-paper-down": (R2, {"slist": "0.05 0.04 0.03 0.02 0.01", **PAPER_SUMMED}),

@@ -74,7 +74,7 @@ def main() -> int:
             print(f"{r['name']}: no dump in {dump.parent} (run calibration/sigma.py first)")
             continue
         radius = float(r["radius"])
-        edges = [e for e in (0.0, 1.5, 2.5, 3.5) if e < radius - 1.6] + [radius - 1.5]
+        edges = [e for e in (0.0, 1.5, 2.5, 3.5) if e < radius - 1.6] + [radius - 1.5]  # literal: shells, h
         for lo, hi, p, n in shell_pressures(dump, radius, edges):
             out.append({"name": r["name"], "s_ff": r["s_ff"], "R": f"{radius:.3f}", "r_lo": f"{lo:.2f}",
                         "r_hi": f"{hi:.2f}", "particles": n, "pressure": f"{p:.5f}"})

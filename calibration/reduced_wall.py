@@ -51,6 +51,7 @@ import numpy as np
 from pfsph import scene
 from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
 from pfsph.lammps_log import loop_summaries, read_thermo
+from pfsph.params import PAPER, S_SF_FOR_PAPER_THETA
 
 ROOT = CampaignPaths.beside(__file__).root
 PATHS = CampaignPaths(root=ROOT, name="roughness")  # results/roughness/; runs under runs/roughness/
@@ -61,10 +62,10 @@ PAPER_DEPTHS = {"full": None, "depth1": 1.0, "depth2": 2.0}
 
 SLIDE_WALL = {"lx": 16.0, "ly": 16.0, "hurst": 0.5, "rms": 0.4, "seed": 1}
 SLIDE_DROP = {"radius": 2.0, "gap": 0.5}
-SLIDE_VARS = {"alpha": 90, "mu": 0.1, "s_sf": 0.035, "eq": 200, "land": 800, "settle": 500,
+SLIDE_VARS = {"alpha": 90, "mu": 0.1, "s_sf": S_SF_FOR_PAPER_THETA[80.0], "eq": 200, "land": 800, "settle": 500,
               "hold": 0, "tilt": 500, "steps": 2000, "every": 100, "check": "yes"}
 STEPS = sum(SLIDE_VARS[k] for k in ("eq", "land", "settle", "hold", "tilt", "steps"))
-CASES = {"paperg": 0.0001139, "g0.002": 0.002, "g0.0005": 0.0005}
+CASES = {"paperg": PAPER.g_sliding, "g0.002": 0.002, "g0.0005": 0.0005}
 #: wall -> kept depth, the shift of the whole scene in x (h) and the MPI ranks of the run
 WALLS = {"full": (None, 0.0, 1), "reduced": (1.0, 0.0, 1), "tworanks": (None, 0.0, 2), "shifted": (None, 0.1, 1)}
 #: restart files (full-precision states) every this many steps

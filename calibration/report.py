@@ -18,6 +18,10 @@ import numpy as np
 from pfsph.campaign import CampaignPaths, ResultsTable
 from pfsph.params import NUMBER_DENSITY, PAPER, SLAB_SIGMA
 
+#: the s_ff the committed rows of the calibrated set ran at (their case names carry it): a record of the runs,
+#: which stays what it was if pfsph.params.CALIBRATED is recalibrated
+S_FF_RUN = 0.078  # literal: the value the committed rows ran at
+
 PATHS = CampaignPaths.beside(__file__)
 
 TABLES = {name: ResultsTable(PATHS.results / f"{name}.csv") for name in ("sigma", "sigma_fit", "contact_angle")}
@@ -46,8 +50,8 @@ def sigma_section(plt):
     series = (("-shared-lattice-mu3", "mu3 s_ff=0.05", 0.0),
               ("-shared-lattice-eq30-s0.05", "eq30 s_ff=0.05", 0.0),
               ("-shared-lattice-eq30-s0.05", "eq30 s_ff=0.05 R>=3", 3.0),
-              ("-shared-lattice-eq30-s0.078", "eq30 s_ff=0.078", 0.0),
-              ("-shared-lattice-eq30-s0.078", "eq30 s_ff=0.078 R>=3", 3.0))
+              (f"-shared-lattice-eq30-s{S_FF_RUN:g}", f"eq30 s_ff={S_FF_RUN:g}", 0.0),
+              (f"-shared-lattice-eq30-s{S_FF_RUN:g}", f"eq30 s_ff={S_FF_RUN:g} R>=3", 3.0))
     fits = {}
     (PATHS.results / "sigma_fit.csv").unlink(missing_ok=True)  # redrawn from sigma.csv on every report
     for suffix, name, rmin in series:
@@ -66,7 +70,7 @@ def sigma_section(plt):
             row_name = f"slope-{label}" if suffix == "-shared-lattice-mu3" else f"slope-{name.replace(' ', '-')}-{label}"
             fit_row = {"name": row_name, "series": name, "r_v": label, "n_drops": fit["n"], **fit}
             TABLES["sigma_fit"].append(fit_row)
-    panels = [n for n in ("eq30 s_ff=0.078", "eq30 s_ff=0.05", "mu3 s_ff=0.05") if (n, "R-h") in fits]
+    panels = [n for n in (f"eq30 s_ff={S_FF_RUN:g}", "eq30 s_ff=0.05", "mu3 s_ff=0.05") if (n, "R-h") in fits]
     if panels:
         fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), squeeze=False)
         for ax, name in zip(axes[0], panels):
@@ -181,10 +185,10 @@ def angle_section(plt):
     panels = [
         ("s_ff = 0.05 (R = 2 and 2.5 h; g for sigma = 0.32)", ["R2-const-t1-up-st", "R2-const-t1-down-st", "R2-summed-t1-down",
                                   "R2-summed-t2-down", "R2.5-const-t1-up-st", "R2.5-const-t1-down-st"]),
-        ("s_ff = 0.078 and 0.095 (sigma = 0.25 and 0.33), R = 2 h",
+        (f"s_ff = {S_FF_RUN:g} and 0.095 (sigma = 0.25 and 0.33), R = 2 h",
          ["R2-const-t1-up-st-sff0.078", "R2-const-t1-down-st-sff0.078", "R2-const-t1-up-st-sff0.095"]),
     ]
-    panels.append(("calibrated: s_ff = 0.078, Bo = 1, held to the tight test (band: window)",
+    panels.append((f"calibrated: s_ff = {S_FF_RUN:g}, Bo = 1, held to the tight test (band: window)",
                    [c for pair in WINDOW_PAIRS[:2] for c in pair]))
     fig, axes = plt.subplots(1, 3, figsize=(16, 4.5), sharey=True)
     ks = sorted(PAPER.theta)
@@ -219,8 +223,8 @@ def speed_section(plt):
     ang = [r for r in TABLES["contact_angle"].rows() if r.get("status") == "ok"]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
     ax = axes[0]
-    slab = {0.05: SLAB_SIGMA[0.05], 0.078: 0.253}  # planar slabs (sigma_slab.csv; 0.078 unrounded)
-    for s_ff, colour in ((0.05, "C0"), (0.078, "C3")):
+    slab = {0.05: SLAB_SIGMA[0.05], S_FF_RUN: 0.253}  # planar slabs (sigma_slab.csv; at S_FF_RUN the unrounded 0.253)
+    for s_ff, colour in ((0.05, "C0"), (S_FF_RUN, "C3")):
         sel = [r for r in sig if f(r["s_ff"]) == s_ff]
         ref = slab[s_ff]
         for key, marker, lab in (("sigma", "o", "r_v = R - h"), ("sigma_rv15", "s", "r_v = R - 1.5h")):
@@ -239,9 +243,9 @@ def speed_section(plt):
     ax = axes[1]
     # contact angles: the advancing-receding window is the uncertainty of theta0; its mean over the s_sf
     # that both branches ran, against the cost of both branches
-    pairs = (("R2-const-t1-up-st-sff0.078", "R2-const-t1-down-st-sff0.078", "s_ff 0.078, R 2, short holds"),
-             ("R2-const-t1-up-st2-sff0.078", "R2-const-t1-down-st2-sff0.078", "s_ff 0.078, R 2, held"),
-             ("R2.5-const-t1-up-st2-sff0.078", "R2.5-const-t1-down-st2-sff0.078", "s_ff 0.078, R 2.5, held"),
+    pairs = ((f"R2-const-t1-up-st-sff{S_FF_RUN:g}", f"R2-const-t1-down-st-sff{S_FF_RUN:g}", f"s_ff {S_FF_RUN:g}, R 2, short holds"),
+             (f"R2-const-t1-up-st2-sff{S_FF_RUN:g}", f"R2-const-t1-down-st2-sff{S_FF_RUN:g}", f"s_ff {S_FF_RUN:g}, R 2, held"),
+             (f"R2.5-const-t1-up-st2-sff{S_FF_RUN:g}", f"R2.5-const-t1-down-st2-sff{S_FF_RUN:g}", f"s_ff {S_FF_RUN:g}, R 2.5, held"),
              ("R2-const-t1-up-st", "R2-const-t1-down-st", "s_ff 0.05, R 2, short holds"),
              ("R2.5-const-t1-up-st", "R2.5-const-t1-down-st", "s_ff 0.05, R 2.5, short holds"),
              ("R2-const-t1-up-st2-bo1", "R2-const-t1-down-st2-bo1", "s_ff 0.05, R 2, held"))
@@ -252,7 +256,7 @@ def speed_section(plt):
             continue
         x = cost[up] + cost[down]
         y = float(np.mean([abs(v[1] - v[3]) for v in w]))
-        ax.plot(x, y, "o", color="C3" if "0.078" in label else "C0", mfc=None if "held" in label else "none")
+        ax.plot(x, y, "o", color="C3" if f"{S_FF_RUN:g}" in label else "C0", mfc=None if "held" in label else "none")
         ax.annotate(label, (x, y), fontsize=6)
     ax.set_xscale("log")
     ax.set_xlabel("wall time, both branches (s, 1 core)")

@@ -291,7 +291,7 @@ BASELINE = "dt-f1-ac1"  # the calibrated point of every line: f = 1, R = 1.5 h, 
 #: the figures of a size: file stem, x, y, the rows drawn (--where), log x, title
 FIGURES = (
     ("map_dt", "dt_factor", "acoustic", ("plane=dt",), True, "dt factor f; acoustic 0: off, 1: cs 0.25, 2: cs 0.25 f"),
-    ("map_wall", "s_sf", "summed_wall", ("plane=wall",), False, "s_sf; wall 0: constant 39.2, 1: summed"),
+    ("map_wall", "s_sf", "summed_wall", ("plane=wall",), False, f"s_sf; wall 0: constant {params.NUMBER_DENSITY:g}, 1: summed"),
     ("line_mu", "mu", "last_step", ("plane=mu", f"name={BASELINE}"), True, "viscosity mu (R = 1.5 h, s_sf = 0.06)"),
     ("line_R", "R", "last_step", ("plane=R", f"name={BASELINE}"), False, "drop radius R / h (s_sf = 0.06)"),
     ("line_S", "S_ratio", "last_step", ("plane=S", f"name={BASELINE}"), False, "vdW scale S / S_calibrated"),

@@ -1,7 +1,8 @@
 """The model's numbers have one home, pfsph.params: no other file of the package, the campaigns or the tests writes one.
 
 Every number of pfsph.params with two significant digits or more (39.2, 16.9975, 0.078, 0.131, the
-calibration tables, ...) is a *model number*.  The guard reads the syntax tree of every Python file of
+values of the calibration tables, ...) is a *model number*; the keys of a table (the s_ff or s_sf grid
+it was measured on) are not.  The guard reads the syntax tree of every Python file of
 ``python/``, ``calibration/``, ``workflow/`` and ``tests/``: a float literal within a relative 5e-5 of
 a model number (so ``39.20`` and ``3.92e1`` are caught too), and a number written in a string that is
 not a docstring (LAMMPS text, an f-string), are offences.  Import the number from pfsph.params instead.
@@ -10,7 +11,8 @@ Some model numbers are also common numbers with other meanings (a quarter, box l
 128 h, angles of 25 and 110 degrees): :data:`COMMON` lists them, and they are offences only where a name
 says they are the model's (``sigma=0.25``, ``"sigma": 0.25``).
 
-Allowed: ``python/pfsph/params.py`` (the home), ``tests/reference_model.py`` (the independent oracle keeps
+Allowed: ``python/pfsph/params.py`` (the home), a case of a campaign's table named by the value it ran
+(``"slab-shared-s0.078": ("shared", 0.078, 4000)``: the record of a run keeps the value its name says), ``tests/reference_model.py`` (the independent oracle keeps
 its own constants, to be checked against), this file (its probe), and a line that says why with the comment ``# literal: <why>``
 (a deliberate bad input, a number of the paper quoted as the paper's).
 """
@@ -58,9 +60,8 @@ def model_numbers() -> dict:
         if dataclasses.is_dataclass(value) and not isinstance(value, type):
             for f in dataclasses.fields(value):
                 walk(f"{where}.{f.name}", getattr(value, f.name))
-        elif isinstance(value, dict):
+        elif isinstance(value, dict):  # the values; the keys are the grid a table was measured on
             for key, item in value.items():
-                add(f"{where} (key)", key)
                 walk(f"{where}[{key!r}]", item)
         elif isinstance(value, (tuple, list)):
             for k, item in enumerate(value):
@@ -105,6 +106,18 @@ def _named(parents: dict, node) -> str:
     return ""
 
 
+def _case_key(parents: dict, node) -> str:
+    """The string key of the dict entry whose value holds ``node`` (a case of a campaign's table), or ''."""
+    child, parent = node, parents.get(id(node))
+    while parent is not None:
+        if isinstance(parent, ast.Dict):
+            for key, value in zip(parent.keys, parent.values):
+                if value is child and isinstance(key, ast.Constant) and isinstance(key.value, str):
+                    return key.value
+        child, parent = parent, parents.get(id(parent))
+    return ""
+
+
 def offences(path: Path) -> list:
     """``path:line: <literal> is <where in pfsph.params>`` for every model number the file writes."""
     text = path.read_text(encoding="utf-8")
@@ -129,6 +142,8 @@ def offences(path: Path) -> list:
             number, where = hit
             if number in COMMON and not any(n in _named(parents, node) for n in COMMON[number]):
                 continue
+            if re.search(rf"(?<![\d.]){re.escape(f'{value:g}')}(?![\d])", _case_key(parents, node)):
+                continue  # a case of a campaign named by the value it ran: the record of a run
             line = lines[node.lineno - 1] if node.lineno <= len(lines) else ""
             if MARKER in line:
                 continue
@@ -141,7 +156,7 @@ def test_the_guard_catches_a_model_number_however_it_is_written(tmp_path):
     probe.write_text('"""39.2 in a docstring is prose."""\n'
                      "a = 39.20\nb = 3.92e1\nc = f'pair_coeff * * {a} 16.9975'\n"
                      "d = dict(sigma=0.25)\ne = 0.25  # a quarter\nf = 0.078  # literal: a deliberate copy\n"
-                     "g = 17.0\n")
+                     "g = 17.0\nh = {'slab-s0.078': (0.078, 1), 'slab-s0.05': (0.078, 2)}\n")
     probe = probe.rename(REPO / "tests" / f"_probe_{tmp_path.name}.py")
     try:
         found = offences(probe)
@@ -149,7 +164,8 @@ def test_the_guard_catches_a_model_number_however_it_is_written(tmp_path):
         probe.unlink()
     assert [f.split(": ", 1)[1] for f in found] == [
         "39.2 is pfsph.params.NUMBER_DENSITY", "39.2 is pfsph.params.NUMBER_DENSITY",
-        "16.9975 is pfsph.params.VDW_SCALE", "0.25 is pfsph.params.PAPER.sigma"], found
+        "16.9975 is pfsph.params.VDW_SCALE", "0.25 is pfsph.params.PAPER.sigma",
+        "0.078 is pfsph.params.CALIBRATED.s_ff"], found
 
 
 def test_the_model_numbers_are_the_ones_that_identify_the_model():

@@ -197,7 +197,7 @@ def plot_error_cost(cost, error, labels=None, front=None, default=None, label=No
     if len(estimated):
         ax.plot(cost[list(estimated)], error[list(estimated)], "o", mfc="none", color=color, ms=6)
     if front:
-        ax.plot(cost[list(front)], error[list(front)], "-", color=color, lw=1.6, alpha=0.6)
+        ax.plot(cost[list(front)], error[list(front)], "-", color=color, lw=1.5, alpha=0.6)
     if default is not None and np.isfinite(error[default]):
         ax.plot([cost[default]], [error[default]], "*", color=color, mec="k", ms=13, zorder=5)
     for k, text in enumerate(labels or []):

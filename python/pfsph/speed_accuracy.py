@@ -60,6 +60,7 @@ import numpy as np
 from .campaign import ResultsTable
 from .convergence import Extrapolation, error_bounds, extrapolate, fixed_reference, pareto_front, recommend
 from .errors import MissingFileError
+from .params import CALIBRATED, PAPER
 
 #: quantity -> title, unit (printed), relative error?, tolerances of the recommendations
 QUANTITIES = {
@@ -332,7 +333,8 @@ def theta_series(results: Path) -> list:
                                  if r.get("case") in cases]))
     out = []
     # resolution: held to the tight test at the calibrated s_ff, Bo = 1 (g for each R)
-    res = re.compile(r"^R([0-9.]+)-const-t1-(up|down|land)-st2-sff0\.078$")
+    sff = re.escape(f"{CALIBRATED.s_ff:g}")  # the case names carry the s_ff they ran
+    res = re.compile(rf"^R([0-9.]+)-const-t1-(up|down|land)-st2-sff{sff}$")
     groups = defaultdict(list)
     for case, stages in cases.items():
         m = res.match(case)
@@ -344,15 +346,15 @@ def theta_series(results: Path) -> list:
         if len(members) < 2:
             continue
         seq = Series(quantity, "R", f"s_sf = {s_sf:g}",
-                     note="s_ff = 0.078, Bo = 1, constant 1 h wall, stages held to the 0.002 h test; the cases "
+                     note=f"s_ff = {CALIBRATED.s_ff:g}, Bo = 1, constant 1 h wall, stages held to the 0.002 h test; the cases "
                           "run different s_sf lists, so the stages before this one differ")
         for R, r in sorted(members, key=lambda m: m[0]):
             _add_theta(seq, R, 1.0 / R, r, KNOBS["R"][1].format(R), costs)
         out.append(seq)
     # other knobs: cases that differ in one part of their name, compared where both went through the same s_sf
-    for knob, pattern in (("hold", r"^(?P<base>R2-const-t1-(?:up|down))(?P<var>|-st|-st2)(?P<tail>-sff0\.078|-bo1|)$"),
+    for knob, pattern in (("hold", rf"^(?P<base>R2-const-t1-(?:up|down))(?P<var>|-st|-st2)(?P<tail>-sff{sff}|-bo1|)$"),
                           ("wall_thickness", r"^(?P<base>R2-(?:const|summed))-t(?P<var>[12])(?P<tail>-(?:up|down)"
-                                             r"(?:-sff0\.078)?)$")):
+                                             rf"(?:-sff{sff})?)$")):
         pat = re.compile(pattern)
         families = defaultdict(list)
         for case in cases:
@@ -373,7 +375,7 @@ def theta_series(results: Path) -> list:
                 histories = {_history(cases[c], k) for c, k, _ in members}
                 if len(members) < 2 or len(histories) != 1:
                     continue  # one variant only, or different s_sf before this stage
-                s_ff = "0.078" if "0.078" in tail else "0.05"
+                s_ff = f"{CALIBRATED.s_ff:g}" if f"{CALIBRATED.s_ff:g}" in tail else f"{PAPER.s_ff:g}"
                 wall = base.split("-", 2)[1]
                 seq = Series(quantity, knob, f"s_sf = {s_sf:g}", family=f"{wall} wall, s_ff = {s_ff}",
                              note="R = 2 h; the variants went through the same s_sf before this stage")
@@ -419,7 +421,7 @@ def driver_series(results: Path) -> list:
             if len({_f(r["R"]) for r in members}) < 2:
                 continue
             seq = Series("theta_landing", "R", f"s_sf = {s_sf:g}", family=f"{path.stem}, hold {hold:g} x <= {chunks:g}",
-                         note=f"{path.name}: one stage, held to the {tol:g} h test; s_ff = 0.078, Bo = 1")
+                         note=f"{path.name}: one stage, held to the {tol:g} h test; s_ff = {CALIBRATED.s_ff:g}, Bo = 1")
             for r in sorted(members, key=lambda r: _f(r["R"])):
                 R = _f(r["R"])
                 seq.add(R, 1.0 / R, _f(r["theta_cap"]), _f(r.get("theta_cap_std")), prices[r["name"]], r["name"],

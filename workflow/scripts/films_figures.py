@@ -30,6 +30,7 @@ import numpy as np  # noqa: E402
 
 from pfsph.analysis.campaign_tables import (gamma_fits, number, read_table, regime_boundaries,  # noqa: E402
                                             surface_of, velocity_ratios)
+from pfsph.params import S_SF_FOR_PAPER_THETA  # noqa: E402
 
 MARKERS = {"calibrated": "o", "paper": "s"}
 REGIME_COLORS = {"no trailing film": "tab:blue", "trailing film": "tab:red", "not moving": "0.5",
@@ -240,7 +241,7 @@ def regime(table, png):
         shown += 1
         ax.plot([x], [value], marker, color=color, mfc=color if wet else "none")
         if r["re_max_kind"] == "lower bound":
-            ax.annotate("", xy=(x, value * 1.6), xytext=(x, value), arrowprops=dict(arrowstyle="->", color=color))
+            ax.annotate("", xy=(x, value * 1.5), xytext=(x, value), arrowprops=dict(arrowstyle="->", color=color))
     for name, color in REGIME_COLORS.items():
         ax.plot([], [], "s", color=color, alpha=0.6, label=name)
     ax.plot([], [], "o", color="k", mfc="none", label="dry (calibrated o, paper set s)")
@@ -248,7 +249,8 @@ def regime(table, png):
     ax.plot([], [], "x", color="0.5", label="no Re (drawn at the bottom)")
     ax.plot([], [], "^", color="k", label="arrow: lower bound (still accelerating)")
     ax.set_yscale("log")
-    ax.set_xlabel("s_sf (calibrated set: 0.01, 0.035, 0.06 = 110, 80, 60 deg; paper set 0.05 = 30 deg)")
+    mapped = ", ".join(f"{S_SF_FOR_PAPER_THETA[t]:g}" for t in sorted(S_SF_FOR_PAPER_THETA, reverse=True))
+    ax.set_xlabel(f"s_sf (calibrated set: {mapped} = 110, 80, 60 deg; paper set 0.05 = 30 deg)")
     ax.set_ylabel("Re_max = rho v V^(1/3) / mu")
     ax.set_title(f"{Path(table).stem.replace('_', ' ')}: {shown} of {len(rows)} runs with an Re", fontsize=9)
     ax.legend(fontsize=6, loc="best")

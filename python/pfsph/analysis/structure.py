@@ -31,6 +31,7 @@ from scipy.spatial import ConvexHull, cKDTree
 from scipy.special import sph_harm_y
 
 from ..errors import ParameterError
+from ..params import NUMBER_DENSITY
 from .base import DropAnalysis, PerFrame
 from .drop import FLUID_SELECTION, select_atoms
 
@@ -405,7 +406,8 @@ class Pairing(DropAnalysis):
     atoms : MDAnalysis.Universe or MDAnalysis.AtomGroup
     fluid : str or MDAnalysis.AtomGroup, optional
     density : float, optional
-        Number density n of the fluid [h^-3] that sets a (default 39.2, the model's rho0).
+        Number density n of the fluid [h^-3] that sets a (default the model's rho0,
+        :data:`pfsph.params.NUMBER_DENSITY`).
     fraction : float, optional
         A particle is paired when its nearest neighbour is closer than ``fraction`` x a
         (default 0.5).
@@ -421,7 +423,8 @@ class Pairing(DropAnalysis):
 
     PER_FRAME = (PerFrame("nn_min"), PerFrame("nn_median"), PerFrame("paired_fraction"))
 
-    def __init__(self, atoms, fluid=FLUID_SELECTION, *, density=39.2, fraction=0.5, periodic=False, verbose=False):
+    def __init__(self, atoms, fluid=FLUID_SELECTION, *, density=NUMBER_DENSITY, fraction=0.5, periodic=False,
+                 verbose=False):
         super().__init__(atoms, fluid=fluid, verbose=verbose)
         if not (np.isfinite(density) and density > 0):
             raise ParameterError(f"density must be > 0 h^-3, got {density!r}")
