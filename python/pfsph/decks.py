@@ -1,8 +1,11 @@
 """Where the decks are: the files of ``inputs/``, in the working directory or installed with the package.
 
-The decks (``inputs/<experiment>.lmp``) and the model's include files (``inputs/params_<set>.lmp``,
-written from :mod:`pfsph.params`) are installed with the package, so that ``pfsph`` runs them from any
-folder; a working tree's ``inputs/`` wins over the installed copy.
+The decks (``inputs/<experiment>.lmp``), the model's include files (``inputs/params_<set>.lmp``,
+written from :mod:`pfsph.params`) and the blocks the decks share (``inputs/pfsph_model.lmp``: pair style,
+coefficients, density fix and wall; ``inputs/start_or_resume.lmp``: a start from the data file or a
+restart) are installed with the package, so that ``pfsph`` runs them from any folder; a working tree's
+``inputs/`` wins over the installed copy.  The decks find the shared blocks in ``${inputs}``
+(default ``inputs``, relative to the working folder); :func:`pfsph.run.run_deck` passes the folder.
 """
 
 from __future__ import annotations

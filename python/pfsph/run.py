@@ -13,7 +13,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from .decks import include_path
+from .decks import find_deck, include_path
 from .errors import MissingFileError, ParameterError, PfsphError
 from .lammps_log import THERMO_STEP, total_wall_seconds
 from .plugin import lammps_environment
@@ -101,6 +101,18 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
     variables = dict(variables or {})
     if params is not None and "params" not in variables:
         variables["params"] = include_path(params)
+    if "inputs" not in variables:
+        # the folder of the decks' include files (inputs/pfsph_model.lmp, inputs/start_or_resume.lmp): the
+        # deck's own where it holds them, else inputs/ as find_deck finds it (a deck without include files
+        # ignores the variable)
+        folder = deck.parent
+        if not (folder / "pfsph_model.lmp").is_file():
+            try:
+                folder = find_deck("pfsph_model.lmp").parent
+            except MissingFileError:
+                folder = None
+        if folder is not None:
+            variables["inputs"] = folder
     for name, value in variables.items():
         cmd += ["-var", str(name), str(value)]
 

@@ -10,6 +10,8 @@ SCRIPTS = Path(workflow.basedir) / "scripts"
 PY = sys.executable                            # the environment that runs snakemake runs the jobs
 PFSPH = str(Path(sys.executable).parent / "pfsph")
 PARAMS = ROOT / "inputs" / "params_calibrated.lmp"
+#: the blocks the decks include (${inputs}/...): a changed block changes the run, as a changed deck does
+DECK_BLOCKS = [ROOT / "inputs" / "pfsph_model.lmp", ROOT / "inputs" / "start_or_resume.lmp"]
 RUNS = config["runs"]                          # run folders, relative to snakemake's --directory
 RESULTS = config["results"]                    # tables and figures
 SIZE = str(config["size"])

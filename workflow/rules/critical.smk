@@ -9,6 +9,7 @@ rule run_critical:
     input:
         data=f"{RUNS}/{{size}}/critical/scenes/R{{R}}.data",
         deck=ROOT / "inputs" / campaign_config("critical")["deck"],
+        blocks=DECK_BLOCKS,
     output:
         json=f"{CRITICAL}/run.json",
     log:

@@ -9,6 +9,7 @@ rule run_sliding:
     input:
         data=f"{RUNS}/{{size}}/sliding/scenes/R{{R}}.data",
         deck=ROOT / "inputs" / campaign_config("sliding")["deck"],
+        blocks=DECK_BLOCKS,
     output:
         json=f"{SLIDING}/run.json",
     log:

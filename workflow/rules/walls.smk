@@ -94,6 +94,7 @@ rule run_wall:
     input:
         data=f"{WALL_SCENE}.data",
         deck=lambda w: ROOT / "inputs" / wall_size(w)["deck"],
+        blocks=DECK_BLOCKS,
         params=lambda w: ROOT / "inputs" / f"params_{wall_run(w).params}.lmp",
     output:
         json=f"{WALL_RUN}/run.json",

@@ -7,6 +7,8 @@
 
 What it adds to ``lmp -in DECK -var ...`` (which stays the way to run one experiment by hand):
 
+* **Include files.** LAMMPS runs in the run folder; ``-var inputs`` names the deck's own folder, where its
+  include files lie (``inputs/pfsph_model.lmp``, ``inputs/start_or_resume.lmp``).
 * **Resume.** If the run folder holds restart files from an attempt that was killed (``--restart-glob``,
   written by the deck every ``restart_every`` steps), the newest readable one is passed as
   ``-var restart FILE`` and LAMMPS goes on from there; a killed run loses at most one interval.
@@ -19,10 +21,11 @@ What it adds to ``lmp -in DECK -var ...`` (which stays the way to run one experi
   ``wall_s`` and ``steps_run`` add up every attempt of the run (a killed attempt: from its start to the
   last line of its log), the last one alone is ``wall_s_last_attempt``.
 * **Signals.** SIGTERM/SIGINT stop LAMMPS too (it would otherwise run on as an orphan), exit status 143/130.
-* **Reruns.** Each attempt records its setup (:func:`setup_id`: a hash of the deck, the params and data
-  files and the -var values).  A run folder whose last attempt ran another setup (the workflow reruns a
-  job after its deck or parameters changed) is not resumed from that setup's restart files: everything
-  its attempts left is moved into ``stale.<k>/`` (kept, not deleted) and the run starts from scratch.
+* **Reruns.** Each attempt records its setup (:func:`setup_id`: a hash of the deck and its include files,
+  the params and data files and the -var values).  A run folder whose last attempt ran another setup (the
+  workflow reruns a job after its deck or parameters changed) is not resumed from that setup's restart
+  files: everything its attempts left is moved into ``stale.<k>/`` (kept, not deleted) and the run starts
+  from scratch.
 """
 
 from __future__ import annotations
@@ -92,15 +95,26 @@ def read_attempts(workdir: Path) -> list:
     return out
 
 
+#: the deck's include files of inputs/ (pfsph_model.lmp, start_or_resume.lmp): ``include ${inputs}/NAME``
+INCLUDE_RE = re.compile(r"^\s*include\s+\$\{inputs\}/(\S+)", re.M)
+
+
 def setup_id(deck: Path, variables: dict) -> str:
     """What an attempt ran: a hash of the deck, the -var values and the files that ``params`` and ``data``
-    name.  Attempts with the same id can resume each other's restart files."""
-    h = hashlib.sha256(Path(deck).read_bytes())
+    name, and the include files the deck takes from the folder ``inputs`` names.  Attempts with the same id
+    can resume each other's restart files."""
+    text = Path(deck).read_bytes()
+    h = hashlib.sha256(text)
     for name in sorted(variables):
         value = str(variables[name])
         h.update(f"\0{name}={value}".encode())
         if name in ("params", "data") and Path(value).is_file():
             h.update(Path(value).read_bytes())
+    if "inputs" in variables:
+        for include in INCLUDE_RE.findall(text.decode(errors="replace")):
+            path = Path(str(variables["inputs"])) / include
+            if path.is_file():
+                h.update(f"\0{include}\0".encode() + path.read_bytes())
     return h.hexdigest()[:16]
 
 
@@ -252,6 +266,10 @@ def main(argv=None):
             sys.exit(f"error: scene data file {args.data} does not exist")
         variables["data"] = str(args.data.resolve())
     variables.update(dict(args.var))
+    # the folder of the deck's include files (inputs/pfsph_model.lmp, inputs/start_or_resume.lmp): LAMMPS
+    # runs in the run folder, where the deck's default (inputs, relative) does not lead to them
+    if "inputs" not in variables and (deck.parent / "pfsph_model.lmp").is_file():
+        variables["inputs"] = str(deck.parent)
 
     # a rerun with another deck, params, scene or -var: the old attempts' files go to stale.<k>/
     args.setup = setup_id(deck, variables)
