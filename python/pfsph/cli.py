@@ -31,6 +31,7 @@ otherwise; its help shows that default, read with :func:`inspect.signature`.
 """
 
 import argparse
+import contextlib
 import csv
 import inspect
 import json
@@ -554,16 +555,51 @@ def _cmd_campaign_inclined(args):
         choices = sorted(p.name for p in (root / "profiles").iterdir() if (p / "config.yaml").is_file())
         raise UsageError(f"no Snakemake profile {args.profile!r}: choose one of {', '.join(choices)} "
                          "or give a folder holding a config.yaml")
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(root / "workflow" / "Snakefile"),
-           "--directory", str(Path(args.directory).resolve() if args.directory else root),
-           "--profile", str(profile), "--config", f"size={args.size}"]
+    directory = Path(args.directory).resolve() if args.directory else root
+    base = [sys.executable, "-m", "snakemake", "--snakefile", str(root / "workflow" / "Snakefile"),
+            "--directory", str(directory)]
+    cmd = base + ["--profile", str(profile), "--config", f"size={args.size}"]
     if args.cores:
         cmd += ["--cores", str(args.cores)]
     cmd += args.snakemake_args
     if name != "inclined":  # the target first: snakemake's --config and --quiet take every word after them
         cmd.insert(3, workflow.TARGETS[name])
-    print(f"pfsph campaign {name}: " + " ".join(cmd), flush=True)
-    return subprocess.run(cmd, check=False).returncode
+    with _front_door(directory):
+        if workflow.stale_locks(directory):  # a campaign killed by SIGKILL (or a crash) left Snakemake's locks
+            print(f"pfsph campaign {name}: removing the locks a killed campaign left in "
+                  f"{directory / '.snakemake'}", flush=True)
+            subprocess.run(base + ["--unlock", "--config", f"size={args.size}"], check=True, capture_output=True)
+        print(f"pfsph campaign {name}: " + " ".join(cmd), flush=True)
+        return _run_forwarding_sigterm(cmd)
+
+
+def _run_forwarding_sigterm(cmd) -> int:
+    """Run ``cmd``; a SIGTERM to this process alone (``timeout``, ``kill PID``) goes on to it, so that Snakemake
+    stops its jobs and ends as it does when the whole process group gets the signal (Slurm's ``scancel``)."""
+    import signal
+
+    proc = subprocess.Popen(cmd)
+    previous = signal.signal(signal.SIGTERM, lambda signum, frame: proc.send_signal(signum))
+    try:
+        return proc.wait()
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+@contextlib.contextmanager
+def _front_door(directory):
+    """Hold ``directory`` for this ``pfsph campaign``: an flock, which the kernel drops when the process ends,
+    however it ends (so a SIGKILL leaves nothing behind); a UsageError if another ``pfsph campaign`` holds it."""
+    import fcntl
+
+    folder = Path(directory) / ".snakemake"
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / "pfsph-campaign.lock", "a") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise UsageError(f"another pfsph campaign runs in {directory}: wait for it, or stop it first") from None
+        yield
 
 
 # ----------------------------------------------------------------------------- parser

@@ -588,3 +588,62 @@ def regime_sources(config: dict, size: str) -> list:
             raise ParameterError(f"regime/{size} source {n + 1}: needs a table (a results CSV, {{size}} for the size)")
         out.append({**src, "table": str(src["table"]).format(size=size), "optional": bool(src.get("optional", False))})
     return out
+
+
+# ----------------------------------------------------------------------------- signals and locks
+
+def make_sigterm_safe() -> bool:
+    """Make Snakemake's SIGTERM handler safe to run at any moment; called by the Snakefile.
+
+    Snakemake 9 (``JobScheduler.exit_gracefully``) answers SIGTERM, which Slurm's ``scancel`` and
+    ``timeout`` send, by taking the scheduler's lock, a :class:`threading.Lock`, which is not reentrant.
+    Python runs a signal handler in the main thread, between two bytecodes; when the signal comes while
+    the main thread itself holds that lock (it does while it finishes a job and records it, and while it
+    selects the next jobs), the handler waits for a lock its own thread will never release, and the
+    campaign hangs.  Here the handler hands the same work to a new thread, which waits for the lock as
+    any other thread does and gets it when the main thread lets go: the graceful stop Snakemake means,
+    at any moment.  Returns False where Snakemake or its scheduler is not there (nothing to make safe).
+    """
+    import threading
+
+    try:
+        from snakemake.scheduling.job_scheduler import JobScheduler
+    except ImportError:
+        return False
+    original = getattr(JobScheduler, "exit_gracefully", None)
+    if original is None:
+        return False
+    if getattr(original, "pfsph_deferred", False):
+        return True
+
+    def exit_gracefully(self, *args):
+        threading.Thread(target=original, args=(self, *args), name="pfsph-sigterm", daemon=True).start()
+
+    exit_gracefully.pfsph_deferred = True
+    exit_gracefully.__doc__ = original.__doc__
+    JobScheduler.exit_gracefully = exit_gracefully
+    return True
+
+
+def running_snakemakes(directory) -> list[int]:
+    """PIDs of the Snakemake processes whose ``--directory`` is ``directory`` (from /proc; Linux)."""
+    directory = str(Path(directory).resolve())
+    pids = []
+    for proc in Path("/proc").glob("[0-9]*"):
+        try:
+            argv = (proc / "cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        words = [a.decode(errors="replace") for a in argv if a]
+        if not any(w == "snakemake" or w.endswith("/snakemake") for w in words):
+            continue
+        for k, word in enumerate(words[:-1]):
+            if word in ("--directory", "-d") and str(Path(words[k + 1]).resolve()) == directory:
+                pids.append(int(proc.name))
+    return pids
+
+
+def stale_locks(directory) -> list[Path]:
+    """The Snakemake locks of ``directory`` that no running Snakemake holds (a killed campaign left them)."""
+    locks = sorted((Path(directory) / ".snakemake" / "locks").glob("*.lock"))
+    return locks if locks and not running_snakemakes(directory) else []
