@@ -32,6 +32,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pfsph import params
+
 REPO = Path(__file__).resolve().parents[1]
 INPUTS = REPO / "inputs"
 
@@ -39,7 +41,7 @@ INPUTS = REPO / "inputs"
 #: 0.253 +- 0.003 (5566 particles; this thinner, shorter slab reads 0.255), the target is the paper's
 #: 0.25 +- 10 %; the paper's s_ff = 0.05 gives 0.131 +- 0.003 (mean field of the cohesion force 0.129;
 #: this slab reads 0.130).  s_ff = 0.035 gives 0.008 and s_ff = 0.095 gives 0.325.
-SIGMA_BANDS = {0.078: (0.225, 0.275), 0.05: (0.10, 0.17)}
+SIGMA_BANDS = {params.CALIBRATED.s_ff: (0.225, 0.275), params.PAPER_LITERAL.s_ff: (0.10, 0.17)}
 
 
 def _sessile_angles(work, s_ff, sigma_for_g, stages, hold):
@@ -73,7 +75,8 @@ def sessile(tmp_path_factory):
     g is chosen for sigma = 0.35 (Bo = 2.7 with the slab sigma 0.131): a stronger pull lands the drop within
     the ramp; with Bo = 1 it is still spreading at the end of these short stages.
     """
-    angles = _sessile_angles(tmp_path_factory.mktemp("sessile"), 0.05, 0.35, ("0.001", "0.01", "0.03", "0.05"), 600)
+    angles = _sessile_angles(tmp_path_factory.mktemp("sessile"), params.PAPER.s_ff, 0.35,
+                             ("0.001", "0.01", "0.03", "0.05"), 600)
     angles.pop(0.001)
     return angles
 
@@ -85,7 +88,8 @@ def sessile_calibrated(tmp_path_factory):
     docs/calibration.md section 4 maps the paper's 110 deg onto s_sf = 0.01 and its 60 deg onto 0.06 (held until
     stationary: 114 and 66 deg advancing); these short stages read about 102, 97 and 77 deg (cap fit).
     """
-    return _sessile_angles(tmp_path_factory.mktemp("sessile_cal"), 0.078, 0.25, ("0.01", "0.03", "0.06"), 1000)
+    return _sessile_angles(tmp_path_factory.mktemp("sessile_cal"), params.CALIBRATED.s_ff, params.CALIBRATED.sigma,
+                           ("0.01", "0.03", "0.06"), 1000)
 
 
 @pytest.mark.parametrize("s_ff", sorted(SIGMA_BANDS))
@@ -107,7 +111,7 @@ def test_free_drop_sigma_near_calibrated_value(tmp_path):
     from pfsph.run import run_deck
 
     run_deck(INPUTS / "surface_tension.lmp", tmp_path, timeout=200,
-             variables={"R": 2.5, "s": 0.078, "equil": 1000, "mueq": 30.0, "steps": 2000, "every": 100,
+             variables={"R": 2.5, "s": params.CALIBRATED.s_ff, "equil": 1000, "mueq": 30.0, "steps": 2000, "every": 100,
                         "mu": 3.0, "dump": "drop.dump"})
     u = open_dump(tmp_path / "drop.dump", columns=STRESS_COLUMNS)
     res = SurfaceTension(u, h=1.5).run(start=u.trajectory.n_frames // 2).results

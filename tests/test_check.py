@@ -7,7 +7,8 @@ or the wrong step fails here.  The last tests run inputs/sessile_drop.lmp, the
 demo's deck, at smoke size with its checks on (silent), with a fluid particle
 inside the wall (its leak monitor warns) and with the checks off.
 
-Detectors and their decks:
+Detectors and their decks (tests/decks/drop.lmp, a drop; tests/decks/check_leak.lmp, fluid
+on a wall; each with a setup of tests/decks/check/ that provokes one detector):
 
 * finite   an infinite force added to one atom at step 5 (fix addforce), an
            infinite velocity before the run; 1 and 2 MPI ranks
@@ -26,39 +27,24 @@ import re
 import numpy as np
 import pytest
 
-from conftest import REPO, parse_thermo, read_dump_frames, run_lammps, write_data
+from conftest import DECKS, REPO, deck, model, parse_thermo, read_dump_frames, run_lammps, write_data
 
-# the paper's vdW EOS (pfsph.params; test_timestep.py writes it the same way)
-EOS = "eos vdw 1.6 3.0 0.3333333333 scale 16.9975"
-SPACING = 39.2 ** (-1.0 / 3.0)    # lattice spacing at the number density of the paper
+from pfsph import params
 
-DROP = """
-units lj
-atom_style atomic
-atom_modify map yes
-boundary %(boundary)s
-comm_modify vel yes
-lattice fcc 39.2
-region box block 0 6 0 6 0 6 units box
-create_box 1 box
-region drop sphere 3 3 3 1.6 units box
-create_atoms 1 region drop
-mass * 1.0
-velocity all create 0.01 4928 loop geom
-pair_style pfsph 1.0 cohesion shared
-pair_coeff * * 0.05 0.1
-fix dens all pfsph/density %(eos)s
-fix nve all nve
-thermo_style custom step time dt atoms
-thermo_modify format float %%.17g
-thermo 1
-%(setup)s
-run %(steps)d
-"""
+SPACING = params.spacing()    # lattice spacing at the number density of the paper
+CHECK = DECKS / "check"
 
 
-def drop_deck(setup, steps=10, boundary="p p p"):
-    return DROP % dict(setup=setup.strip(), steps=steps, boundary=boundary, eos=EOS)
+def drop_run(tmp_path, setup, nprocs=1, check=False, timeout=120, **variables):
+    """tests/decks/drop.lmp (the paper's set) with the setup ``check/<setup>.lmp`` and ``variables``."""
+    return run_lammps(deck("drop.lmp"), tmp_path, nprocs=nprocs, check=check, timeout=timeout,
+                      vars={**model("paper"), "setup": CHECK / f"{setup}.lmp", **variables})
+
+
+def leak_run(tmp_path, setup, check=False, **variables):
+    """tests/decks/check_leak.lmp (the paper's set) on tmp_path/scene.data with the setup ``check/<setup>.lmp``."""
+    return run_lammps(deck("check_leak.lmp"), tmp_path, check=check,
+                      vars={**model("paper"), "setup": CHECK / f"{setup}.lmp", **variables})
 
 
 def check_messages(run):
@@ -77,14 +63,7 @@ def failed(run):
 
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_infinite_force_names_the_atom_the_step_and_the_force(tmp_path, nprocs):
-    run = run_lammps(drop_deck("""
-fix dt all pfsph/dt
-# 1e308 * 1e308 overflows to inf from step 5 on (0 before: 0 * 1e308 * 1e308 = 0)
-variable fx equal (step>=5)*1.0e308*1.0e308
-group bad id 7
-fix kick bad addforce v_fx 0 0
-fix check all pfsph/check finite
-"""), tmp_path, nprocs=nprocs, check=False, timeout=60)
+    run = drop_run(tmp_path, "infinite_force", nprocs=nprocs, timeout=60)
     messages = failed(run)
     assert len(messages) == 1, run.stdout[-2000:]
     assert messages[0].startswith("ERROR: Fix pfsph/check: non-finite force f of atom 7 at step 5: (inf, ")
@@ -97,13 +76,7 @@ fix check all pfsph/check finite
 
 def test_infinite_velocity_is_named_at_setup_before_fix_pfsph_dt_sees_it(tmp_path):
     # fix pfsph/dt is defined first: its setup would stop with "time step 0 ... |v|max = inf"
-    run = run_lammps(drop_deck("""
-fix dt all pfsph/dt
-variable vinf equal 1.0e308*10.0
-group bad id 11
-velocity bad set v_vinf 0 0
-fix check all pfsph/check
-"""), tmp_path, check=False)
+    run = drop_run(tmp_path, "infinite_velocity")
     assert failed(run) == [
         "ERROR: Fix pfsph/check: non-finite velocity v of atom 11 at step 0: (inf, 0, 0); "
         "1 atom(s) of group all have a non-finite position, velocity or force"
@@ -114,10 +87,7 @@ fix check all pfsph/check
 @pytest.mark.parametrize("checked", [True, False])
 def test_infinite_position_is_named_before_lammps_own_test(tmp_path, checked):
     """Without the check LAMMPS stops in Domain::pbc() at the setup, naming neither atom nor step."""
-    run = run_lammps(drop_deck("""
-variable xinf atom 1.0e308*10.0
-set atom 5 x v_xinf
-""" + ("fix check all pfsph/check" if checked else "")), tmp_path, check=False)
+    run = drop_run(tmp_path, "infinite_position", checked="yes" if checked else "no")
     assert run.returncode != 0
     if not checked:
         assert "Non-numeric atom coords - simulation unstable" in run.output
@@ -135,11 +105,7 @@ set atom 5 x v_xinf
 def test_density_outside_the_range_names_the_farthest_atom(tmp_path, bounds, extreme):
     """The named atom is the one farthest outside, its density as fix pfsph/density has it."""
     lo, hi = (float(b) for b in bounds.split())
-    run = run_lammps(drop_deck(f"""
-run 0
-write_dump all custom rho.txt id f_dens[1] modify format float %.17g
-fix check all pfsph/check density {bounds}
-"""), tmp_path, check=False)
+    run = drop_run(tmp_path, "density_range", lo=bounds.split()[0], hi=bounds.split()[1])
     frame = read_dump_frames(tmp_path / "rho.txt")[0]
     rho = frame["f_dens[1]"]
     outside = np.count_nonzero(~((rho > lo) & (rho < hi)))
@@ -153,13 +119,7 @@ fix check all pfsph/check density {bounds}
 
 def test_default_density_range_lets_a_dense_drop_run(tmp_path):
     """The default range is the vdW EOS's (0, scale/b = 51.0): a drop compressed to 50 runs silently."""
-    deck = drop_deck("""
-fix dt all pfsph/dt
-fix check all pfsph/check density
-compute rmax all reduce max f_dens[1]
-thermo_style custom step dt c_rmax
-""", steps=5).replace("lattice fcc 39.2", "lattice fcc 50.0")
-    run = run_lammps(deck, tmp_path)
+    run = drop_run(tmp_path, "density_default", check=True, steps=5, density=50.0)
     assert check_messages(run) == []
     assert run.thermo()["c_rmax"][0] > 49.5
 
@@ -169,14 +129,7 @@ thermo_style custom step dt c_rmax
 
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_lost_atom_is_named_with_the_step_it_left(tmp_path, nprocs):
-    run = run_lammps(drop_deck("""
-timestep 0.005
-group bad id 9
-velocity bad set 40 0 0
-thermo_modify lost ignore
-dump d bad custom 1 bad.txt id x
-fix check all pfsph/check lost
-""", steps=60, boundary="f f f"), tmp_path, nprocs=nprocs, check=False, timeout=60)
+    run = drop_run(tmp_path, "lost", nprocs=nprocs, timeout=60, steps=60, boundary="f f f")
     messages = failed(run)
     natoms = int(run.thermo()["Atoms"][0])
     # the last step the atom was in the box; the check at the next step misses it
@@ -191,29 +144,6 @@ fix check all pfsph/check lost
 
 
 # ---------------------------------------------------------------------------- leak
-
-LEAK = """
-units lj
-atom_style atomic
-atom_modify map yes
-boundary p p m
-comm_modify vel yes
-read_data scene.data
-group fluid type 1
-group wall type 2
-pair_style pfsph 1.0 cohesion shared
-pair_coeff 1 1 0.05 0.1
-pair_coeff 1 2 0.05 0.1
-pair_coeff 2 2 0.0 0.1
-fix dens all pfsph/density %(eos)s constant wall 39.2
-neigh_modify exclude type 2 2
-fix nve fluid nve
-fix dt fluid pfsph/dt dtmax 0.01
-%(setup)s
-thermo 1
-run %(steps)d
-"""
-
 
 def wall_scene(path, tops, lx=4.0, ly=4.0, extra=()):
     """Column wall on a SPACING grid, column tops from ``tops(x)``; a fluid block above it; extra fluid atoms.
@@ -250,15 +180,11 @@ def wall_scene(path, tops, lx=4.0, ly=4.0, extra=()):
 FLAT_TOP = 3 * SPACING
 
 
-def leak_deck(setup, steps=0):
-    return LEAK % dict(setup=setup.strip(), steps=steps, eos=EOS)
-
-
 def test_fluid_inside_the_wall_is_named_with_its_depth(tmp_path):
     # between columns (x = y = a) and halfway between the third and fourth layers
     z = FLAT_TOP - 1.5 * SPACING
     (inside,), top = wall_scene(tmp_path / "scene.data", lambda x: FLAT_TOP, extra=[(SPACING, SPACING, z)])
-    run = run_lammps(leak_deck("fix check fluid pfsph/check leak wall"), tmp_path, check=False)
+    run = leak_run(tmp_path, "leak")
     depth = top - z
     assert failed(run) == [
         f"ERROR: Fix pfsph/check: atom {inside} of group fluid is {depth:.6g} below the top of wall group "
@@ -270,15 +196,7 @@ def test_fluid_inside_the_wall_is_named_with_its_depth(tmp_path):
 def test_fluid_pushed_into_the_wall_is_warned_about_once(tmp_path):
     z0 = FLAT_TOP + SPACING
     (bullet,), top = wall_scene(tmp_path / "scene.data", lambda x: FLAT_TOP, extra=[(SPACING, SPACING, z0)])
-    run = run_lammps(leak_deck(f"""
-group bullet id {bullet}
-fix push bullet addforce 0 0 -2000
-dump d bullet custom 1 bullet.txt id z
-dump_modify d format float %.17g
-fix check fluid pfsph/check leak wall depth 0.1 action warn
-thermo_style custom step f_check[4] f_check[5]
-thermo_modify format float %.17g
-""", steps=60), tmp_path)
+    run = leak_run(tmp_path, "bullet", check=True, bullet=bullet, steps=60)
     messages = check_messages(run)
     # the atom stays inside for the rest of the run: one warning, at the first step it was 0.1 deep
     frames = read_dump_frames(tmp_path / "bullet.txt")
@@ -309,7 +227,7 @@ def test_local_top_of_a_stepped_wall(tmp_path, zwall, fires):
     inside_high = (6.0, 2.0, high - 0.4)         # inside the high half
     points = [above_low] if fires == "low" else [above_low, inside_high]
     ids, _ = wall_scene(tmp_path / "scene.data", tops, lx=8.0, extra=points)
-    run = run_lammps(leak_deck(f"fix check fluid pfsph/check leak wall {zwall}"), tmp_path, check=False)
+    run = leak_run(tmp_path, "leak", leakkw=zwall)
     messages = failed(run)
     assert len(messages) == 1
     if fires == "low":
@@ -326,14 +244,7 @@ def test_local_top_of_a_stepped_wall(tmp_path, zwall, fires):
 
 
 def test_collapsing_time_step_is_named_with_its_step_and_limit(tmp_path):
-    run = run_lammps(drop_deck("""
-fix dt all pfsph/dt
-# a drop in free fall in a periodic box, gravity ramped up: |v| grows until the acoustic
-# limit (h/3) / (c + |v|) has shrunk 100 times (after about 60 steps)
-variable g equal ramp(0.0,1.0e4)
-fix grav all gravity v_g vector 0 0 -1
-fix check all pfsph/check dt collapse 0.01
-""", steps=200), tmp_path, check=False)
+    run = drop_run(tmp_path, "collapse", steps=200)
     messages = failed(run)
     thermo = run.thermo()
     dt = thermo["Dt"]
@@ -351,10 +262,7 @@ fix check all pfsph/check dt collapse 0.01
 
 
 def test_dt_min_is_an_absolute_floor(tmp_path):
-    run = run_lammps(drop_deck("""
-fix dt all pfsph/dt dtmax 0.001
-fix check all pfsph/check dt min 0.002
-"""), tmp_path, check=False)
+    run = drop_run(tmp_path, "dt_min")
     assert failed(run) == [
         "ERROR: Fix pfsph/check: time step collapsed at step 1: dt = 0.001 is below 0.002 (dt min 0.002); "
         "fix pfsph/dt's dtmax limit binds"
@@ -373,7 +281,7 @@ fix check all pfsph/check dt min 0.002
     ("dt collapse 2", "Fix pfsph/check dt collapse factor must lie in (0, 1), not 2"),
 ])
 def test_bad_arguments_are_named(tmp_path, args, message):
-    run = run_lammps(drop_deck(f"fix check all pfsph/check {args}"), tmp_path, check=False)
+    run = drop_run(tmp_path, "arguments", args=args)
     assert run.returncode != 0
     assert f"ERROR: {message}" in run.stdout
 
@@ -383,7 +291,7 @@ def test_warnings_come_once_per_new_count(tmp_path):
     z = FLAT_TOP - 1.5 * SPACING
     ids, _ = wall_scene(tmp_path / "scene.data", lambda x: FLAT_TOP,
                         extra=[(SPACING, SPACING, z), (3 * SPACING, 3 * SPACING, z)])
-    run = run_lammps(leak_deck("fix check fluid pfsph/check leak wall action warn", steps=20), tmp_path)
+    run = leak_run(tmp_path, "leak", check=True, leakkw="action warn", steps=20)
     messages = check_messages(run)
     assert len(messages) == 1 and messages[0].startswith(f"WARNING: Fix pfsph/check: atom {ids[0]} ")
     assert "; 2 atom(s) of group fluid more than depth 0.2 below it" in messages[0]
@@ -416,7 +324,8 @@ def sessile_scene(path, inside=False):
 
 def sessile_run(tmp_path, **variables):
     deck = (REPO / "inputs" / "sessile_drop.lmp").read_text()
-    params = {"params": REPO / "inputs" / "params_calibrated.lmp", "data": "sessile.data", **SMOKE, **variables}
+    params = {"params": REPO / "inputs" / "params_calibrated.lmp", "inputs": REPO / "inputs", "data": "sessile.data",
+              **SMOKE, **variables}
     return run_lammps(deck, tmp_path, vars=params, check=False, timeout=300)
 
 

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pfsph import params
 from pfsph.convergence import (error_bounds, extrapolate, local_order, pareto_front, recommend, richardson)
 from pfsph.errors import FitError, ParameterError
 
@@ -140,7 +141,8 @@ def hand_made_results(root):
     non-monotone R sequence."""
     sig = []
     for R in (2.0, 2.5, 3.0, 4.0):
-        sig.append({"name": f"R{R:.1f}-shared-lattice-eq30-s0.078", "R_set": R, "s_ff": 0.078, "status": "ok",
+        sig.append({"name": f"R{R:.1f}-shared-lattice-eq30-s0.078", "R_set": R, "s_ff": params.CALIBRATED.s_ff,
+                    "status": "ok",
                     "sigma_rv15": 0.25 - 0.2 / R ** 2, "sigma_std_rv15": 1e-5, "particles": 1000 * R ** 3,
                     "equil": 1000, "steps": 2000, "wall_s": 10 * R ** 3, "cores": 1})
     write_csv(root / "calibration" / "sigma.csv", sig)
@@ -247,7 +249,7 @@ def test_summary_of_the_committed_tables():
     assert adv06.q_inf == pytest.approx(73.7, abs=0.1)
     land = report[("theta_landing", "R", "s_sf = 0.06")].extrapolation
     assert not land.asymptotic and land.reference == pytest.approx(69.8, abs=0.05)
-    sig = report[("sigma_laplace", "R", "s_ff = 0.078")].extrapolation
+    sig = report[("sigma_laplace", "R", f"s_ff = {params.CALIBRATED.s_ff:g}")].extrapolation
     assert not sig.asymptotic and sig.reason.startswith("non-monotone")
     # the inclined size resolution: Ca converges with an order tested by four runs, R = 2 h is > 2x the limit
     ca = report[("ca_sliding", "R_fixed_bo", "theta0 = 80, alpha = 90, mu = 0.1")]

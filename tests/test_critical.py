@@ -28,6 +28,7 @@ import pytest
 from conftest import VENV_BIN
 
 from pfsph import scene
+from pfsph.params import NUMBER_DENSITY, PAPER
 from pfsph.analysis import critical
 from pfsph.analysis.critical import detect_onset, keep_last_segment, read_onsets, read_track
 from pfsph.errors import LogError, MissingFileError, ParameterError
@@ -137,18 +138,22 @@ def test_read_track_errors(tmp_path):
         read_track(tmp_path / "hold.track").reference()
 
 
+#: the model's numbers in a SETUP line of critical_drop.lmp's onsets file
+SETUP = f"rho0 {NUMBER_DENSITY:g} sigma 0.25 g {PAPER.g_critical:g}"
+
+
 def test_read_onsets_drops_what_a_resume_superseded(tmp_path):
     path = tmp_path / "run.onsets"
     path.write_text(
         "# critical_drop.lmp: onsets of run\n"
-        "SETUP step 0 N 1289 R_eq 1.99 rho0 39.2 sigma 0.25 g 0.000164 onset 0.25 confirm 2\n"
+        f"SETUP step 0 N 1289 R_eq 1.99 {SETUP} onset 0.25 confirm 2\n"
         "ONSET advancing step 9000 alpha 5 front 8.5 disp 0.3 confirmed 9150\n"
         "ONSET receding step 9600 alpha 9 rear 4.1 disp 0.3 confirmed 9750\n"
         "WARNING step 4000: z_cm still moved 0.01 > 0.002 h after 12 chunks; tilting anyway\n"
         "WARNING step 9700: a warning of the killed run after its restart\n"
         "END step 9900 alpha 11 advancing 5 receding 9\n"
         "RESUME step 9600 from run.9600.restart\n"
-        "SETUP step 9600 N 1289 R_eq 1.99 rho0 39.2 sigma 0.25 g 0.000164 onset 0.25 confirm 2\n")
+        f"SETUP step 9600 N 1289 R_eq 1.99 {SETUP} onset 0.25 confirm 2\n")
     got = read_onsets(path)
     assert got["advancing"] == {"step": 9000, "alpha": 5.0, "position": 8.5, "displacement": 0.3,
                                 "confirmed": 9150}
@@ -165,7 +170,7 @@ def test_read_onsets_drops_what_a_resume_superseded(tmp_path):
 def test_critical_drop_needs_a_tilt_stage(tmp_path):
     (tmp_path / "run.track").write_text(_row(150, 0, 6.0, 4.0, 0) + _row(300, 0, 6.0, 4.0, 1)
                                         + _row(450, 0, 6.0, 4.0, 1))
-    (tmp_path / "run.onsets").write_text("SETUP step 0 N 1289 rho0 39.2 sigma 0.25 g 0.000164 onset 0.25\n")
+    (tmp_path / "run.onsets").write_text(f"SETUP step 0 N 1289 {SETUP} onset 0.25\n")
     with pytest.raises(LogError, match="no tilt blocks"):
         critical.critical_drop(tmp_path / "run")
     with pytest.raises(MissingFileError, match="track file"):
@@ -206,9 +211,9 @@ def test_smoke_run_reaches_both_onsets(smoke):
     crit = result.critical
     later = max(("advancing", "receding"), key=lambda k: getattr(result, k)["alpha"])
     assert crit["alpha"] == getattr(result, later)["alpha"]
-    radius = (3 * result.n_fluid / (4 * math.pi * 39.2)) ** (1 / 3)
+    radius = (3 * result.n_fluid / (4 * math.pi * NUMBER_DENSITY)) ** (1 / 3)
     assert result.radius == pytest.approx(radius) and result.n_fluid == 1289
-    assert crit["bo_prime"] == pytest.approx(39.2 * 0.0008 * (2 * radius) ** 2 / 0.25
+    assert crit["bo_prime"] == pytest.approx(NUMBER_DENSITY * 0.0008 * (2 * radius) ** 2 / 0.25
                                              * math.sin(math.radians(crit["alpha"])))
     assert crit["ratio_eq28"] == pytest.approx(0.01 * crit["bo_prime"] ** 2 - 0.155 * crit["bo_prime"] + 0.97)
 
@@ -301,7 +306,8 @@ def test_bad_deck_settings_stop_with_an_error(tmp_path, bad, message):
 
 
 def test_a_missing_restart_file_is_an_error(tmp_path):
-    with pytest.raises(LammpsRunError, match="Cannot open restart file nothere.restart"):
+    # inputs/start_or_resume.lmp, shared with sliding_drop.lmp and film_stability.lmp
+    with pytest.raises(LammpsRunError, match="restart = nothere.restart: no such restart file"):
         run_deck(find_deck("critical_drop.lmp"), tmp_path, variables={"restart": "nothere.restart"}, timeout=60)
 
 

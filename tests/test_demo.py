@@ -12,16 +12,16 @@ from pfsph.params import CALIBRATED, CALIBRATED_THETA, PAPER, s_sf_for_theta
 
 
 def test_reference_text_names_the_calibrated_window_and_the_papers_angle():
-    text = demo.reference_text(0.078, 0.06)
+    text = demo.reference_text(CALIBRATED.s_ff, 0.06)
     assert "calibration: 63-66 deg" in text
     assert "paper's 60 deg" in text
-    assert demo.reference_text(0.078, 0.01) == "calibration: 107-114 deg; the paper's 110 deg"
+    assert demo.reference_text(CALIBRATED.s_ff, 0.01) == "calibration: 107-114 deg; the paper's 110 deg"
 
 
 def test_reference_text_at_the_papers_s_ff_and_elsewhere():
-    assert demo.reference_text(0.05, 0.03) == "paper: 60 deg at s_sf = 0.03"
+    assert demo.reference_text(PAPER.s_ff, 0.03) == "paper: 60 deg at s_sf = 0.03"
     assert demo.reference_text(0.095, 0.03) == "no reference value at this s_ff, s_sf"
-    assert demo.reference_text(0.078, 0.2) == "no reference value at this s_ff, s_sf"
+    assert demo.reference_text(CALIBRATED.s_ff, 0.2) == "no reference value at this s_ff, s_sf"
 
 
 def test_calibrated_window_is_ordered_and_decreasing():
@@ -52,7 +52,7 @@ def test_free_drop_runs_through_the_front_door(tmp_path, capsys):
     assert f"s_ff = {CALIBRATED.s_ff}" in text and f"(paper: {PAPER.sigma} at s_ff = {PAPER.s_ff:g})" in text
     result = json.loads((out / "result.json").read_text())
     assert result["s_ff"] == CALIBRATED.s_ff and result["frames"] > 0
-    assert "pair_coeff      * * 0.078" in (out / "log.lammps").read_text()
+    assert f"pair_coeff      * * {CALIBRATED.s_ff:g}" in (out / "log.lammps").read_text()
 
 
 @pytest.mark.parametrize("argv, message", [

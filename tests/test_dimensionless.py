@@ -4,20 +4,22 @@ import numpy as np
 import pytest
 
 from pfsph.analysis import dimensionless as dl
+from pfsph.params import NUMBER_DENSITY, PAPER
 from pfsph.errors import FitError, ParameterError
 
 
 def test_bond_number_paper_case():
     # Section 3.2: V^(2/3) = 60.44 h^2, rho = 39.2, sigma = 0.25, g = 0.0001139 -> Bo = 1.0
     v = 60.44**1.5
-    assert dl.bond_number(39.2, 0.0001139, v, 0.25) == pytest.approx(1.08, abs=0.01)
+    assert dl.bond_number(NUMBER_DENSITY, PAPER.g_sliding, v, PAPER.sigma) == pytest.approx(1.08, abs=0.01)
 
 
 def test_bond_prime_and_capillary_length():
     # Bo' = rho g (2R)^2 sin(alpha)/sigma = 4 R^2 sin(alpha) / lambda_c^2
-    lam = dl.capillary_length(0.25, 39.2, 0.000164)
-    assert lam == pytest.approx(np.sqrt(0.25 / (39.2 * 0.000164)))
-    bo = dl.bond_number_prime(39.2, 0.000164, 4.82, 0.25, 30.0)
+    sigma, rho, g = PAPER.sigma, NUMBER_DENSITY, PAPER.g_critical
+    lam = dl.capillary_length(sigma, rho, g)
+    assert lam == pytest.approx(np.sqrt(sigma / (rho * g)))
+    bo = dl.bond_number_prime(rho, g, 4.82, sigma, 30.0)
     assert bo == pytest.approx(4 * 4.82**2 * 0.5 / lam**2)
 
 
@@ -28,8 +30,8 @@ def test_capillary_length_water_paper():
 
 def test_ca_re():
     assert dl.capillary_number(0.03, 0.01, 0.25) == pytest.approx(1.2e-3)
-    re = dl.reynolds_number(39.2, 0.01, 8.0, 0.03)
-    assert re == pytest.approx(39.2 * 0.01 * 2.0 / 0.03)
+    re = dl.reynolds_number(NUMBER_DENSITY, 0.01, 8.0, 0.03)
+    assert re == pytest.approx(NUMBER_DENSITY * 0.01 * 2.0 / 0.03)
 
 
 def test_elsherbini_jacobi():
@@ -53,7 +55,7 @@ def test_podgorski_fit_recovers_gamma_and_delta():
 
 def test_errors():
     with pytest.raises(ParameterError, match="sigma"):
-        dl.bond_number(39.2, 1e-4, 10.0, 0.0)
+        dl.bond_number(NUMBER_DENSITY, 1e-4, 10.0, 0.0)
     with pytest.raises(FitError, match="at least 3"):
         dl.fit_podgorski([1, 2], [1, 2])
     with pytest.raises(FitError, match="equal"):

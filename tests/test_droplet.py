@@ -1,7 +1,8 @@
 """A free droplet holds together.
 
-R = 3 h at n = 39.2 (4442 atoms), s = 0.05 with shared cohesion, vdW EOS
-with scale 16.9975, mu = 0.5, adaptive step (fix pfsph/dt), 2000 steps.
+R = 3 h at n = 39.2 (4442 atoms), the paper's set (s = 0.05, shared cohesion, vdW EOS
+with scale 16.9975), mu = 0.5, adaptive step (fix pfsph/dt), 2000 steps:
+tests/decks/drop.lmp with tests/decks/droplet.lmp.
 Every dumped frame keeps all atoms within R + 1.5 h of the centre of mass,
 no atom is lost, and the radius of gyration stays within 10 % of its start.
 
@@ -14,41 +15,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from conftest import read_dump_frames, run_lammps
+from conftest import deck, model, read_dump_frames, run_lammps
 
 H = 1.0
 RADIUS = 3.0 * H
 NSTEPS = 2000
-
-DECK = f"""
-units lj
-atom_style atomic
-comm_modify vel yes
-lattice fcc 39.2
-region box block 0 10 0 10 0 10 units box
-create_box 1 box
-region drop sphere 5 5 5 {RADIUS} units box
-create_atoms 1 region drop
-mass * 1.0
-velocity all create 0.01 4928 loop geom
-pair_style pfsph {H} cohesion shared
-pair_coeff * * 0.05 0.5
-fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975
-fix_modify dens energy yes
-fix nve all nve
-fix dt all pfsph/dt
-compute rg all gyration
-thermo_style custom step atoms dt f_dt[2] ke pe c_rg
-thermo_modify format float %.10g lost error
-thermo 100
-dump d all custom 250 drop.txt id xu yu zu
-dump_modify d sort id
-run {NSTEPS}
-"""
+DROP = {"box": 10, "radius": RADIUS, "mu": 0.5, "steps": NSTEPS, "setup": deck("droplet.lmp")}
 
 
 def test_free_droplet_holds_together(tmp_path):
-    run = run_lammps(DECK, tmp_path, timeout=300)
+    run = run_lammps(deck("drop.lmp"), tmp_path, vars={**model("paper"), **DROP}, timeout=300)
     t = run.thermo()
     assert t["Step"][-1] == NSTEPS
     natoms = t["Atoms"][0]

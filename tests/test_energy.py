@@ -15,6 +15,8 @@ potential F0 rc/3 (1 - r/rc)^3 to the pair energy: a variant of the drop
 with it on conserves etotal too, and on a random two-type configuration
 the force on the atoms that feel the repulsion most is minus the central
 finite difference of pe (pair + EOS energy) to 1e-7.
+
+The decks: tests/decks/drop.lmp (the paper's set, mu = 0) with energy.lmp; energy_gradient.lmp.
 """
 
 from __future__ import annotations
@@ -22,39 +24,26 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-DECK = """
-units lj
-atom_style atomic
-comm_modify vel yes
-lattice fcc 39.2
-region box block 0 8 0 8 0 8 units box
-create_box 1 box
-region drop sphere 4 4 4 2.0 units box
-create_atoms 1 region drop
-mass * 1.0
-velocity all create 0.01 4928 loop geom
-pair_style pfsph 1.0 cohesion shared
-pair_coeff * * 0.05 0.0
-fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975
-fix_modify dens energy ${eos_energy}
-fix nve all nve
-timestep ${dt}
-compute rhomax all reduce max f_dens[1]
-thermo_style custom step ke pe f_dens etotal c_rhomax
-thermo_modify format float %.17g
-thermo 50
-run 1000
-"""
+from conftest import deck, model, run_lammps
+
+from pfsph import params
 
 H = 1.0
 DT = 0.002
+#: the drop of R = 2 h in a box of 8 h, inviscid, 1000 steps
+DROP = {"box": 8, "radius": 2.0, "mu": 0.0, "steps": 1000, "setup": deck("energy.lmp")}
+
+
+def run_drop(folder, eos_energy="yes", **variables):
+    return run_lammps(deck("drop.lmp"), folder,
+                      vars={**model("paper"), **DROP, "eos_energy": eos_energy, "dt": DT, **variables}).thermo()
 
 
 def test_timestep_is_far_below_acoustic_limit(runs):
     # c^2 = dP/drho = (1/S) [kT/(1 - b rho/S)^2 - 2 a rho/S] at the largest
     # density of the run (~43.6): c ~ 4 there (~1 at the mean density 39),
     # so the acoustic limit h/(3c) ~ 0.08 is still 40 x the step used here
-    kT, a, b, S = 1.6, 3.0, 0.3333333333, 16.9975
+    kT, a, b, S = params.PAPER.eos_kT, params.PAPER.eos_a, params.PAPER.eos_b, params.VDW_SCALE
     rho = runs["yes"]["c_rhomax"].max() / S
     c = np.sqrt((kT / (1.0 - b * rho) ** 2 - 2.0 * a * rho) / S)
     assert 0.3 < c < 10.0
@@ -63,13 +52,7 @@ def test_timestep_is_far_below_acoustic_limit(runs):
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    from conftest import run_lammps
-
-    out = {}
-    for flag in ("yes", "no"):
-        folder = tmp_path_factory.mktemp(f"energy_{flag}")
-        out[flag] = run_lammps(DECK, folder, vars={"eos_energy": flag, "dt": DT}).thermo()
-    return out
+    return {flag: run_drop(tmp_path_factory.mktemp(f"energy_{flag}"), flag) for flag in ("yes", "no")}
 
 
 def test_total_energy_conserved(runs):
@@ -112,24 +95,19 @@ def test_negative_control_without_eos_energy(runs):
     "change",
     [
         # separate kernel normalisations for W1, W2 and non-default A, h1
-        ("pair_style pfsph 1.0 cohesion shared", "pair_style pfsph 1.0 cohesion each A 2.5 h1 0.7"),
+        {"cohesion": "each", "pairkw": "A 2.5 h1 0.7"},
         # linear EOS with background pressure: u = c^2 ln rho + (c^2 rho0 - p0)/rho
-        (
-            "eos vdw 1.6 3.0 0.3333333333 scale 16.9975",
-            "eos linear 1.0 39.2 p0 0.1",
-        ),
+        {"eos": "linear", "c": 1.0, "p0": 0.1},
         # short-range repulsion reaching the nearest neighbours (fcc at 39.2: 0.33 h)
-        ("pair_coeff * * 0.05 0.0", "pair_coeff * * 0.05 0.0 repulsion 1.0 0.4"),
+        {"coeffkw": "repulsion 1.0 0.4"},
     ],
     ids=["cohesion_each", "eos_linear", "repulsion"],
 )
 def test_total_energy_conserved_variants(change, tmp_path):
-    from conftest import run_lammps
-
-    old, new = change
-    assert old in DECK
-    text = DECK.replace(old, new).replace("run 1000", "run 500")
-    t = run_lammps(text, tmp_path, vars={"eos_energy": "yes", "dt": DT}).thermo()
+    text = deck("drop.lmp").read_text()
+    for name in change:
+        assert f"variable        {name} index " in text or name == "cohesion", name
+    t = run_drop(tmp_path, steps=500, **change)
     assert t["Step"][-1] == 500
     etot = t["TotEng"]
     drift = np.abs(etot - etot[0]).max() / abs(etot[0])
@@ -137,28 +115,11 @@ def test_total_energy_conserved_variants(change, tmp_path):
     assert np.ptp(t["KinEng"]) > 100 * np.ptp(etot)
 
 
-FD_DECK = """units lj
-atom_style atomic
-boundary p p p
-comm_modify vel yes
-read_data config.data
-pair_style pfsph 1.0 cohesion shared
-{coeffs}
-fix dens all pfsph/density {eos}
-fix_modify dens energy yes
-thermo_style custom step pe
-thermo_modify norm no format float %.17g
-run 0
-write_dump all custom dump.txt id fx fy fz modify format float %.17g
-{moves}
-"""
-
-
 def test_force_is_minus_energy_gradient_with_repulsion(tmp_path):
     """f_i = -d(pe)/dx_i by central differences; pe = pair energy with repulsion + EOS energy, mu = 0."""
     import reference_model as ref
-    from conftest import read_dump, run_lammps, write_data
-    from test_reference_forces import MASSES, REP_F0, REP_RC, S, VDW, make_config
+    from conftest import read_dump, write_data
+    from test_reference_forces import MASSES, REP_F0, REP_RC, S, VDW, make_config, model_vars
 
     x, v, types, box = make_config(26, H)
     model = ref.Model(h=H, eos=VDW, s=S, mu=np.zeros_like(S), masses=MASSES, rep_f0=REP_F0, rep_rc=REP_RC)
@@ -168,23 +129,10 @@ def test_force_is_minus_energy_gradient_with_repulsion(tmp_path):
     atoms = np.argsort(f_rep)[-4:]
     assert f_rep[atoms].min() > 0.5
     delta = 1e-5
-    moves = []
-    for a in atoms:
-        moves.append(f"group g{a} id {a + 1}")
-        for d in range(3):
-            for sign, run in ((1.0, True), (-2.0, True), (1.0, False)):
-                step = [0.0, 0.0, 0.0]
-                step[d] = sign * delta
-                moves.append(f"displace_atoms g{a} move {step[0]!r} {step[1]!r} {step[2]!r} units box")
-                if run:
-                    moves.append("run 0")
-    coeffs = "\n".join(
-        f"pair_coeff {a} {b} {float(S[a, b])!r} 0.0"
-        + (f" repulsion {float(REP_F0[a, b])!r} {float(REP_RC[a, b])!r}" if REP_F0[a, b] > 0 else "")
-        for a, b in ((1, 1), (1, 2), (2, 2))
-    )
+    # each of the atoms (IDs) moved by +delta and -delta along x, y, z in turn, a run 0 at each
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    run = run_lammps(FD_DECK.format(coeffs=coeffs, eos=VDW.fix_args(), moves="\n".join(moves)), tmp_path)
+    variables = {**model_vars(model), "cohesion": "shared", "moved": [int(a) + 1 for a in atoms], "delta": delta}
+    run = run_lammps(deck("energy_gradient.lmp"), tmp_path, vars=variables)
     f = read_dump(tmp_path / "dump.txt").vec("fx", "fy", "fz")
     pe = [run.thermo(k)["PotEng"][0] for k in range(1 + 2 * 3 * len(atoms))]
     fd = -(np.array(pe[1::2]) - np.array(pe[2::2])) / (2.0 * delta)

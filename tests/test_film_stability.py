@@ -21,7 +21,7 @@ import pytest
 
 from conftest import REPO
 
-from pfsph import cli, dumpio, scene
+from pfsph import cli, dumpio, params, scene
 from pfsph.analysis import film_stability as fs
 from pfsph.analysis import synthetic
 from pfsph.campaign import ResultsTable
@@ -157,10 +157,11 @@ def test_cli_film_stability(tmp_path, capsys):
 def test_map_grid_and_the_paper_statement():
     d = _driver()
     grid = d.points("laptop")
-    assert {(p["s_sf"], p["thickness"]) for p in grid} == {(s, t) for s in (0.01, 0.035, 0.06, 0.08, 0.1)
+    # the calibrated s_sf of the paper's 110, 80 and 60 deg, where the paper's films broke, and two stronger walls
+    s_sf_paper = sorted(params.S_SF_FOR_PAPER_THETA.values())
+    assert {(p["s_sf"], p["thickness"]) for p in grid} == {(s, t) for s in (*s_sf_paper, 0.08, 0.1)
                                                            for t in (0.3, 0.4, 0.5)}
-    assert {p["s_sf"]: p["paper"] for p in grid} == {0.01: "broken", 0.035: "broken", 0.06: "broken", 0.08: "-",
-                                                     0.1: "-"}
+    assert {p["s_sf"]: p["paper"] for p in grid} == {**{s: "broken" for s in s_sf_paper}, 0.08: "-", 0.1: "-"}
     assert d.SIZES["laptop"]["vars"]["tmax"] == 400 and d.MU == 0.03  # the paper's Fig. 12: mu = 0.03, t = 340
 
 

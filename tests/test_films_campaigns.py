@@ -37,7 +37,7 @@ from pfsph.analysis import campaign_tables as ct
 from pfsph.analysis import sliding, synthetic
 from pfsph.analysis.drop import SurfaceMap
 from pfsph.errors import ParameterError
-from pfsph.params import NUMBER_DENSITY, spacing
+from pfsph.params import NUMBER_DENSITY, PAPER_LITERAL, S_SF_FOR_PAPER_THETA, spacing
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEFILE = ROOT / "workflow" / "Snakefile"
@@ -126,12 +126,12 @@ def test_grid_keys_walls_parameter_sets_and_s_sf():
         ("paper", "paper", 0.04, 0.3), ("paper", "paper", 0.05, 0.3), ("paper-dry", "paper", 0.04, 0.0),
         ("paper-dry", "paper", 0.05, 0.0), ("calibrated", "calibrated", 0.06, 0.3)}
     r = next(r for r in runs if r.entry == "paper" and r.s_sf == 0.05)
-    assert r.theta0 == 32.0 and r.model.wall == "summed" and r.model.sigma == pytest.approx(0.131)
+    assert r.theta0 == 32.0 and r.model.wall == "summed" and r.model.sigma == pytest.approx(PAPER_LITERAL.sigma)
     assert r.key.startswith("paper/T0.3_R1.77_ssf0.05_a10_mu0.01") and r.scene_key == "paper_T0.3_R1.77"
     rough = wf.wall_grid(CONFIG, "rough", "paper")
     assert {(r.wall, r.hurst) for r in rough} == {("smooth", None), ("zeta0.25", 0.25), ("zeta0.5", 0.5),
                                                   ("zeta0.75", 0.75)}
-    assert {(r.theta0, r.s_sf) for r in rough} == {(110.0, 0.01), (80.0, 0.035), (60.0, 0.06)}
+    assert {(r.theta0, r.s_sf) for r in rough} == set(S_SF_FOR_PAPER_THETA.items())
     z = next(r for r in rough if r.wall == "zeta0.75")
     assert wf.scene_arguments(z.scene) == ["--wall", "rough", "--hurst", "0.75", "--rms", "0.5", "--lambda-max",
                                            "12", "--wall-seed", "6"]
@@ -195,7 +195,8 @@ def test_estimate_covers_the_new_campaigns():
     for size, campaign in [("laptop", "prewetted"), ("laptop", "rough")]:
         est = wf.wall_estimate(CONFIG, campaign, size)
         assert est["runs"] == count_runs(campaign, size)[0]
-        assert 0 < est["core_hours"] <= 1.6  # about 45 min on 2 cores (rough: 48 min, with its second amplitude)
+        # about 45 min on 2 cores (rough: 48 min, with its second amplitude)
+        assert 0 < est["core_hours"] <= 1.6  # literal: a budget in core hours, not the EOS's kT
     paper = wf.wall_estimate(CONFIG, "prewetted", "paper")
     # the film is fluid: a 0.4 h film on the 128 x 64 h wall is 128,451 particles, 4 drops of R = 5.85 h
     assert wf.film_particles(0.4, (128, 64)) == 128451 and paper["core_hours"] > 1000
@@ -363,8 +364,8 @@ def test_flat_wall_through_its_surface_map_measures_as_through_its_top(tmp_path)
 
 def _row(**kw):
     base = {"name": "x", "plateau_reason": "plateau", "re": "50", "v": "0.05", "plateau_v_max": "0.06",
-            "density": "39.2", "volume": "32.9", "mu": "0.1", "deposit_fraction": "0.001", "prewet": "0",
-            "theta0": "80", "s_sf": "0.035", "R": "2", "alpha": "90", "params": "calibrated"}
+            "density": f"{NUMBER_DENSITY:g}", "volume": "32.9", "mu": "0.1", "deposit_fraction": "0.001", "prewet": "0",
+            "theta0": "80", "s_sf": f"{S_SF_FOR_PAPER_THETA[80.0]:g}", "R": "2", "alpha": "90", "params": "calibrated"}
     base.update({k: str(v) for k, v in kw.items()})
     return base
 
@@ -372,7 +373,7 @@ def _row(**kw):
 def test_re_max_and_regime_of_a_run():
     assert ct.re_max(_row()) == (50.0, "plateau")
     value, kind = ct.re_max(_row(plateau_reason="still accelerating", re=""))
-    assert kind == "lower bound" and value == pytest.approx(39.2 * 0.06 * 32.9 ** (1 / 3) / 0.1)
+    assert kind == "lower bound" and value == pytest.approx(NUMBER_DENSITY * 0.06 * 32.9 ** (1 / 3) / 0.1)
     assert ct.re_max(_row(plateau_reason="never moves", re="")) [1] == "not moving"
     assert ct.classify(_row()) == "no trailing film"
     assert ct.classify(_row(deposit_fraction=0.05)) == "trailing film"
@@ -406,7 +407,8 @@ def test_velocity_ratios_gamma_and_boundaries():
     assert cut["n"] == 3 and cut["gamma"] == pytest.approx(0.05)
     (uncut,) = ct.gamma_fits(big + stuck, keys=("s_sf",))
     assert uncut["n"] == 5 and uncut["gamma"] < 0.05 * 0.8
-    table = [{"params": "calibrated", "surface": "dry", "s_sf": "0.035", "re_max": re_, "regime": reg, "name": n}
+    table = [{"params": "calibrated", "surface": "dry", "s_sf": f"{S_SF_FOR_PAPER_THETA[80.0]:g}", "re_max": re_,
+              "regime": reg, "name": n}
              for n, re_, reg in (("a", 10, "no trailing film"), ("b", 40, "trailing film"), ("c", 90, "trailing film"))]
     (b,) = ct.regime_boundaries(table)
     assert b["boundary"] == pytest.approx(20.0) and (b["re_low"], b["re_high"]) == (10, 90)

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from conftest import load_kernel, read_dump, run_lammps
+from conftest import deck, load_kernel, read_dump, run_lammps
 
 K = load_kernel()
 
@@ -115,21 +115,8 @@ def test_lammps_self_density(tmp_path, h):
     """Isolated atoms (further apart than h, no periodic image within h) have rho = 66 m alpha(h)."""
     mass = 1.3
     length = 4.0 * h
-    deck = f"""units lj
-atom_style atomic
-comm_modify vel yes
-region box block 0 {length!r} 0 {length!r} 0 {length!r} units box
-create_box 1 box
-create_atoms 1 single {0.5 * h!r} {0.5 * h!r} {0.5 * h!r} units box
-create_atoms 1 single {2.5 * h!r} {2.5 * h!r} {2.5 * h!r} units box
-mass 1 {mass!r}
-pair_style pfsph {h!r}
-pair_coeff * * 0.05 0.1
-fix dens all pfsph/density eos linear 1.0 1.0
-run 0
-write_dump all custom dump.txt id f_dens[1] f_dens[2] fx fy fz modify format float %.17g
-"""
-    run_lammps(deck, tmp_path)
+    run_lammps(deck("self_density.lmp"), tmp_path,
+               vars={"length": length, "h": h, "mass": mass, "x1": 0.5 * h, "x2": 2.5 * h})
     dump = read_dump(tmp_path / "dump.txt")
     want = mass * 66.0 * 9.0 / (40.0 * math.pi * h**3)
     np.testing.assert_allclose(dump["f_dens[1]"], want, rtol=1e-14)

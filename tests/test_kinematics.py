@@ -5,13 +5,19 @@ import pytest
 
 from pfsph import dumpio, scene
 from pfsph.analysis import kinematics, synthetic
+from pfsph.params import NUMBER_DENSITY
+
+#: the drop's radius, h
+RADIUS = 1.6  # literal: a drop radius, not the EOS's kT
+#: thickness of the film, h
+FILM = 0.4
 
 
 def _moving_drop_dump(path, speed, n_frames=12, dt_frame=50.0, with_film=False):
     wall = scene.flat_wall(12.0, 8.0)
     if with_film:
-        wall = scene.prewet(wall, 0.4, seed=1)
-    drop = scene.droplet(radius=1.6, seed=2, placement="random")
+        wall = scene.prewet(wall, FILM, seed=1)
+    drop = scene.droplet(radius=RADIUS, seed=2, placement="random")
     s = scene.place_droplet(wall, drop, x=9.0, y=4.0)
     fluid_drop = np.zeros(len(s.types), bool)
     fluid_drop[-drop.n_fluid:] = True
@@ -40,10 +46,10 @@ def test_speed_across_periodic_boundary(tmp_path, film):
     assert np.nanmax(np.abs(k.results.velocity_com - speed)) < 0.1 * speed
     assert np.ptp(k.results.com[:, 0]) == pytest.approx(speed * 550, rel=0.02)
     assert np.all(k.results.front > k.results.rear)
-    n_true = scene.droplet(radius=1.6, seed=2, placement="random").n_fluid
+    n_true = scene.droplet(radius=RADIUS, seed=2, placement="random").n_fluid
     if film:  # film in the cells under the drop (footprint radius R + 1 cell) counts to the drop
         assert np.all(k.results.n_drop >= n_true)
-        assert np.all(k.results.n_drop <= n_true + 39.2 * 0.4 * np.pi * (1.6 + 1.0) ** 2)
+        assert np.all(k.results.n_drop <= n_true + NUMBER_DENSITY * FILM * np.pi * (RADIUS + 1.0) ** 2)
     else:
         assert set(k.results.n_drop) == {n_true}
 

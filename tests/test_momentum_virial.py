@@ -14,6 +14,7 @@
     per pair.
 Each also with the short-range repulsion on the 1-1 and 1-2 pairs
 (``pair_coeff ... repulsion F0 rc``, test_reference_forces.REP_F0/REP_RC).
+The decks: tests/decks/cluster_forces.lmp, virial.lmp and pair_local.lmp, each on two_types.lmp.
 """
 
 from __future__ import annotations
@@ -22,25 +23,13 @@ import numpy as np
 import pytest
 
 import reference_model as ref
-from conftest import read_dump, run_lammps, write_data
-from test_reference_forces import MASSES, MU, REP_RC, VDW, coeff_line, make_config, model_for
+from conftest import deck, read_dump, run_lammps, write_data
+from test_reference_forces import MASSES, MU, REP_RC, VDW, make_config, model_for, model_vars
 
-HEADER = """units lj
-atom_style atomic
-boundary {boundary}
-newton {newton}
-comm_modify vel yes
-read_data config.data
-pair_style pfsph {h!r} cohesion each
-{coeffs}
-fix dens all pfsph/density {eos}
-"""
-
-
-def header(boundary="p p p", newton="on", h=1.0, repulsion=False):
-    model = model_for(VDW, "each", h=h, repulsion=repulsion)
-    coeffs = "\n".join(coeff_line(model, a, b) for a, b in ((1, 1), (1, 2), (2, 2)))
-    return HEADER.format(boundary=boundary, newton=newton, h=h, eos=VDW.fix_args(), coeffs=coeffs)
+def run_model(name, folder, boundary="p p p", newton="on", h=1.0, repulsion=False, nprocs=1):
+    """The deck tests/decks/<name> on folder/config.data with the model of cohesion each (two_types.lmp)."""
+    variables = {**model_vars(model_for(VDW, "each", h=h, repulsion=repulsion)), "boundary": boundary, "newton": newton}
+    return run_lammps(deck(name), folder, nprocs=nprocs, vars=variables)
 
 
 def assert_repulsion_acts(pairs, types):
@@ -71,10 +60,7 @@ def test_isolated_cluster_total_force_is_zero(tmp_path, newton, nprocs, repulsio
     x, v, types = cluster(21)
     box = np.array([[0.0, 10.0]] * 3)
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    deck = header("f f f", newton, repulsion=repulsion) + """run 0
-write_dump all custom dump.txt id fx fy fz modify format float %.17g
-"""
-    run_lammps(deck, tmp_path, nprocs=nprocs)
+    run_model("cluster_forces.lmp", tmp_path, "f f f", newton, repulsion=repulsion, nprocs=nprocs)
     f = read_dump(tmp_path / "dump.txt").vec("fx", "fy", "fz")
     total = np.abs(f.sum(axis=0))
     scale = np.abs(f).sum()
@@ -88,15 +74,6 @@ write_dump all custom dump.txt id fx fy fz modify format float %.17g
         assert_repulsion_acts(want.pairs, types)
 
 
-VIRIAL_DECK = """compute sa all stress/atom NULL virial
-compute ssum all reduce sum c_sa[1] c_sa[2] c_sa[3] c_sa[4] c_sa[5] c_sa[6]
-compute pv all pressure NULL virial
-thermo_style custom step vol c_ssum[1] c_ssum[2] c_ssum[3] c_ssum[4] c_ssum[5] c_ssum[6] c_pv[1] c_pv[2] c_pv[3] c_pv[4] c_pv[5] c_pv[6]
-thermo_modify norm no format float %.17g
-run 0
-"""
-
-
 @pytest.mark.parametrize(
     "newton,nprocs,repulsion",
     [("on", 1, False), ("off", 1, False), ("off", 2, False), ("on", 1, True), ("off", 2, True)],
@@ -104,7 +81,7 @@ run 0
 def test_per_atom_virial_sums_to_global(tmp_path, newton, nprocs, repulsion):
     x, v, types, box = make_config(22, 1.0, natoms=350)
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    run = run_lammps(header("p p p", newton, repulsion=repulsion) + VIRIAL_DECK, tmp_path, nprocs=nprocs)
+    run = run_model("virial.lmp", tmp_path, "p p p", newton, repulsion=repulsion, nprocs=nprocs)
     t = run.thermo()
     volume = t["Volume"][0]
     assert volume == pytest.approx(3.3**3, rel=1e-14)
@@ -142,13 +119,7 @@ def _pair_forces(result, v, types):
 def test_pair_local_single(tmp_path, repulsion):
     x, v, types, box = make_config(23, 1.0, natoms=120)
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    deck = header("p p p", "on", repulsion=repulsion) + """compute pl all pair/local dist eng force
-compute ids all property/local patom1 patom2
-dump pairs all local 1 pairs.txt c_ids[1] c_ids[2] c_pl[1] c_pl[2] c_pl[3]
-dump_modify pairs format float %.17g
-run 0
-"""
-    run_lammps(deck, tmp_path)
+    run_model("pair_local.lmp", tmp_path, "p p p", "on", repulsion=repulsion)
     rows = _read_local(tmp_path / "pairs.txt")
     model = model_for(VDW, "each", repulsion=repulsion)
     want = ref.evaluate(model, x, v, types, box)

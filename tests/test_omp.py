@@ -20,6 +20,9 @@ N`` (N = 1 or 2) in the deck.  Then fix adapt (which finds the /omp style
 through the suffix), a restart file written and read by the /omp style,
 single() (compute pair/local), 2 MPI ranks x 2 threads, and the error
 without ``package omp``.
+
+The decks: tests/decks/omp.lmp (the calibrated set) with a scene omp_<scene>.lmp and omp_output.lmp
+(or omp_adapt.lmp, omp_restart_write.lmp, omp_pair_local.lmp); omp_restart_read.lmp.
 """
 
 from __future__ import annotations
@@ -29,105 +32,27 @@ import re
 import numpy as np
 import pytest
 
-from conftest import read_dump_frames, run_lammps
+from conftest import deck, model, read_dump_frames, run_lammps
 
 RTOL = 1e-10
 STEPS = 50
-
-EOS = {
-    "vdw": "eos vdw 1.6 3.0 0.3333333333 scale 16.9975",
-    "linear": "eos linear 1.0 39.2",
-}
-
-# a drop of radius 1.2 h, 0.3 h above a wall 0.6 h thick held at rho0
-DROP = """boundary p p f
-lattice fcc 39.2
-region box block 0 5 0 5 -0.2 5 units box
-create_box 2 box
-region wall block INF INF INF INF 0 0.6 units box
-region drop sphere 2.5 2.5 2.1 1.2 units box
-create_atoms 2 region wall
-create_atoms 1 region drop
-mass * 1.0
-group wall type 2
-group fluid type 1
-velocity fluid create 0.05 4928 loop geom
-pair_style {pair} 1.0 cohesion shared
-pair_coeff 1 1 0.078 0.1
-pair_coeff 1 2 0.06 0.1
-pair_coeff 2 2 0.0 0.1
-fix dens all {dens} {eos} constant wall 39.2
-fix dt fluid pfsph/dt dtmax 0.005
-fix nve fluid nve
-"""
-
-# 500 atoms of a 5^3 fcc lattice at rho0, every site displaced at random
-BULK = """boundary p p p
-lattice fcc 39.2
-region box block 0 5 0 5 0 5
-create_box 1 box
-create_atoms 1 box
-mass * 1.0
-displace_atoms all random 0.05 0.05 0.05 8123 units box
-velocity all create 0.05 4928 loop geom
-pair_style {pair} 1.0 cohesion shared
-pair_coeff 1 1 0.078 0.1
-fix dens all {dens} {eos}
-fix nve all nve
-timestep 0.005
-"""
-
-# BULK with 30 % of the atoms of type 2 and the short-range repulsion on the
-# 1-1 and 1-2 pairs (the displaced fcc sites have neighbours at 0.33 +- 0.05 h)
-BULK_REPULSION = """boundary p p p
-lattice fcc 39.2
-region box block 0 5 0 5 0 5
-create_box 2 box
-create_atoms 1 box
-set type 1 type/fraction 2 0.3 8124
-mass * 1.0
-displace_atoms all random 0.05 0.05 0.05 8123 units box
-velocity all create 0.05 4928 loop geom
-pair_style {pair} 1.0 cohesion shared
-pair_coeff 1 1 0.078 0.1 repulsion 2.0 0.4
-pair_coeff 1 2 0.06 0.1 repulsion 20.0 0.3
-pair_coeff 2 2 0.0 0.1
-fix dens all {dens} {eos}
-fix nve all nve
-timestep 0.005
-"""
-
-SCENES = {"drop": DROP, "bulk": BULK, "bulk_repulsion": BULK_REPULSION}
-
-OUTPUT = """compute pe all pe/atom
-compute st all stress/atom NULL
-thermo_style custom step dt pe f_dens press pxx pyy pzz pxy pxz pyz
-thermo_modify norm no format float %.17g
-thermo {steps}
-dump d all custom {steps} dump.txt id x y z vx vy vz fx fy fz f_dens[1] f_dens[2] &
-  c_pe c_st[1] c_st[2] c_st[3] c_st[4] c_st[5] c_st[6]
-dump_modify d sort id format float %.17g
-run {steps}
-"""
+EOS = ("vdw", "linear")
+SCENES = ("drop", "bulk", "bulk_repulsion")
 
 SUFFIX_2 = ("-sf", "omp", "-pk", "omp", "2")
 PRESSURE = ("Pxx", "Pyy", "Pzz", "Pxy", "Pxz", "Pyz")
 
 
-def deck(scene, eos, newton, threads=None, steps=STEPS):
-    """The scene's deck; ``threads``: the /omp styles by name with ``package omp threads``."""
-    omp = threads is not None
-    head = f"units lj\natom_style atomic\nnewton {newton}\ncomm_modify vel yes\n"
-    if omp:
-        head += f"package omp {threads}\n"
-    body = SCENES[scene].format(pair="pfsph/omp" if omp else "pfsph",
-                                dens="pfsph/density/omp" if omp else "pfsph/density",
-                                eos=EOS[eos])
-    return head + body + OUTPUT.format(steps=steps)
+def omp_vars(scene, eos, newton, threads=None, steps=STEPS, **more):
+    """The -var of tests/decks/omp.lmp; ``threads``: the /omp styles by name with ``package omp threads``."""
+    return {**model("calibrated"), "scene": scene, "eos": eos, "newton": newton, "threads": threads or 0,
+            "steps": steps, **more}
 
 
-def run(folder, text, nprocs=1, extra_args=()):
-    return run_lammps(text, folder, nprocs=nprocs, extra_args=extra_args, timeout=300)
+def run(folder, variables, nprocs=1, extra_args=(), setup=None):
+    if setup is not None:
+        variables = {**variables, "setup": deck(setup)}
+    return run_lammps(deck("omp.lmp"), folder, nprocs=nprocs, vars=variables, extra_args=extra_args, timeout=300)
 
 
 def max_rel(got, want):
@@ -177,14 +102,14 @@ CASES += [("bulk_repulsion", "vdw", "on"), ("bulk_repulsion", "linear", "off")]
 
 @pytest.mark.parametrize("scene,eos,newton", CASES, ids=["-".join(c) for c in CASES])
 def test_omp_styles_match_plain(tmp_path, scene, eos, newton):
-    plain = run(tmp_path / "plain", deck(scene, eos, newton))
+    plain = run(tmp_path / "plain", omp_vars(scene, eos, newton))
     # the explicit styles on 1 thread for one EOS and 2 for the other, so that
     # each scene and newton setting sees both thread counts
     threads = 1 if eos == "vdw" else 2
     runs = {
-        "-sf omp -pk omp 2": (run(tmp_path / "suffix", deck(scene, eos, newton), extra_args=SUFFIX_2), 2),
+        "-sf omp -pk omp 2": (run(tmp_path / "suffix", omp_vars(scene, eos, newton), extra_args=SUFFIX_2), 2),
         f"pair_style pfsph/omp, package omp {threads}":
-            (run(tmp_path / "explicit", deck(scene, eos, newton, threads=threads)), threads),
+            (run(tmp_path / "explicit", omp_vars(scene, eos, newton, threads=threads)), threads),
     }
     for label, (result, nthreads) in runs.items():
         assert_used_omp(result, nthreads)
@@ -195,9 +120,10 @@ def test_omp_styles_match_plain(tmp_path, scene, eos, newton):
     assert np.max(np.abs(frames[0].vec("fx", "fy", "fz"))) > 1e-3
     if scene == "bulk_repulsion":
         # and the repulsion is part of those forces
-        text = re.sub(r" repulsion \S+ \S+", "", deck(scene, eos, newton))
-        assert "repulsion" not in text
-        without = read_dump_frames(run(tmp_path / "without", text).path("dump.txt"))[0]
+        without = run(tmp_path / "without", omp_vars(scene, eos, newton, repulsion="no"))
+        coeff = re.compile(r"^pair_coeff.* repulsion ", re.M)
+        assert coeff.search(plain.log) and not coeff.search(without.log)
+        without = read_dump_frames(without.path("dump.txt"))[0]
         assert max_rel(without.vec("fx", "fy", "fz"), frames[0].vec("fx", "fy", "fz")) > 1e-2
 
 
@@ -206,25 +132,20 @@ def test_two_ranks_times_two_threads(tmp_path):
 
     (create_atoms numbers the atoms by rank, so both runs use 2 ranks.)
     """
-    plain = run(tmp_path / "plain", deck("drop", "vdw", "on"), nprocs=2)
-    hybrid = run(tmp_path / "hybrid", deck("drop", "vdw", "on"), nprocs=2, extra_args=SUFFIX_2)
+    plain = run(tmp_path / "plain", omp_vars("drop", "vdw", "on"), nprocs=2)
+    hybrid = run(tmp_path / "hybrid", omp_vars("drop", "vdw", "on"), nprocs=2, extra_args=SUFFIX_2)
     assert_used_omp(hybrid, 2, nprocs=2)
     assert_same(plain, hybrid, "2 ranks x 2 threads")
 
 
-ADAPT = """units lj
-atom_style atomic
-comm_modify vel yes
-""" + BULK.format(pair="pfsph", dens="pfsph/density", eos=EOS["vdw"]) + """
-variable ramp equal 0.05+0.001*step
-fix ad all adapt 1 pair pfsph s 1 1 v_ramp
-""" + OUTPUT.format(steps=20)
+#: the bulk box, vdW EOS, s ramped every step for 20 steps (tests/decks/omp_adapt.lmp)
+ADAPT = omp_vars("bulk", "vdw", "on", steps=20)
 
 
 def test_fix_adapt_finds_omp_style_through_suffix(tmp_path):
     """'fix adapt ... pair pfsph s' with -sf omp adapts pair pfsph/omp (s ramped every step)."""
-    plain = run(tmp_path / "plain", ADAPT)
-    omp = run(tmp_path / "omp", ADAPT, extra_args=SUFFIX_2)
+    plain = run(tmp_path / "plain", ADAPT, setup="omp_adapt.lmp")
+    omp = run(tmp_path / "omp", ADAPT, extra_args=SUFFIX_2, setup="omp_adapt.lmp")
     assert_used_omp(omp, 2)
     assert_same(plain, omp, "fix adapt")
     # the ramp changed the cohesion energy: adapt really acted
@@ -234,28 +155,7 @@ def test_fix_adapt_finds_omp_style_through_suffix(tmp_path):
 
 # inviscid, so that the force after read_restart equals the one of the
 # uninterrupted run (see test_restart_adapt.py on viscosity and restarts)
-RESTART_WRITE = """units lj
-atom_style atomic
-comm_modify vel yes
-""" + BULK.format(pair="pfsph", dens="pfsph/density", eos=EOS["linear"]).replace(
-    "pair_coeff 1 1 0.078 0.1", "pair_coeff 1 1 0.078 0.0") + """
-thermo_modify format float %.17g
-run 20
-write_restart state.restart
-dump d all custom 1 forces.txt id fx fy fz
-dump_modify d sort id format float %.17g
-run 0
-"""
-
-RESTART_READ = """units lj
-atom_style atomic
-comm_modify vel yes
-read_restart ../write/state.restart
-fix dens all pfsph/density eos linear 1.0 39.2
-dump d all custom 1 forces.txt id fx fy fz
-dump_modify d sort id format float %.17g
-run 0
-"""
+RESTART_WRITE = omp_vars("bulk", "linear", "on", mu=0.0)
 
 
 def test_restart_written_and_read_by_omp_style(tmp_path):
@@ -265,8 +165,9 @@ def test_restart_written_and_read_by_omp_style(tmp_path):
     pfsph/omp again.  The forces after read_restart are those of the
     uninterrupted /omp run.
     """
-    write = run(tmp_path / "write", RESTART_WRITE, extra_args=SUFFIX_2)
-    read = run(tmp_path / "read", RESTART_READ, extra_args=SUFFIX_2)
+    write = run(tmp_path / "write", RESTART_WRITE, extra_args=SUFFIX_2, setup="omp_restart_write.lmp")
+    read = run_lammps(deck("omp_restart_read.lmp"), tmp_path / "read", extra_args=SUFFIX_2, timeout=300,
+                      vars={**model("calibrated"), "restart": "../write/state.restart"})
     assert_used_omp(write, 2)
     assert_used_omp(read, 2)
     assert "restoring pair style pfsph/omp from restart" in read.log
@@ -275,21 +176,14 @@ def test_restart_written_and_read_by_omp_style(tmp_path):
     assert max_rel(got.vec("fx", "fy", "fz"), want.vec("fx", "fy", "fz")) < RTOL
 
 
-PAIR_LOCAL = """units lj
-atom_style atomic
-comm_modify vel yes
-""" + BULK.format(pair="pfsph", dens="pfsph/density", eos=EOS["vdw"]) + """
-compute pl all pair/local dist eng force
-dump pl all local 1 pairs.txt c_pl[1] c_pl[2] c_pl[3]
-dump_modify pl format float %.17g
-run 0
-"""
+#: the bulk box, vdW EOS: run 0 and compute pair/local (tests/decks/omp_pair_local.lmp)
+PAIR_LOCAL = omp_vars("bulk", "vdw", "on")
 
 
 def test_single_same_as_plain(tmp_path):
     """single() of pfsph/omp (through compute pair/local) is pair pfsph's."""
-    plain = run(tmp_path / "plain", PAIR_LOCAL)
-    omp = run(tmp_path / "omp", PAIR_LOCAL, extra_args=SUFFIX_2)
+    plain = run(tmp_path / "plain", PAIR_LOCAL, setup="omp_pair_local.lmp")
+    omp = run(tmp_path / "omp", PAIR_LOCAL, extra_args=SUFFIX_2, setup="omp_pair_local.lmp")
     assert_used_omp(omp, 2)
 
     def rows(result):
@@ -304,7 +198,7 @@ def test_single_same_as_plain(tmp_path):
 
 
 def test_omp_style_needs_package_omp(tmp_path):
-    text = deck("bulk", "vdw", "on", threads=1).replace("package omp 1\n", "")
-    result = run_lammps(text, tmp_path, check=False)
+    result = run_lammps(deck("omp.lmp"), tmp_path, vars=omp_vars("bulk", "vdw", "on", threads=1, package="no"),
+                        check=False)
     assert result.returncode != 0
     assert "The 'package omp' command is required for /omp styles" in result.output

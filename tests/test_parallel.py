@@ -5,7 +5,8 @@ periodic in x and y.  The same data file is run with ``newton on`` and
 ``newton off`` and on 1 and 2 MPI ranks; forces after ``run 0`` and the
 trajectory after 100 steps must agree to round-off.  On 2 ranks the box is
 split in z through the drop, so ghost atoms carry density, pressure and
-velocity across the processor boundary, and some drop atoms migrate.
+velocity across the processor boundary, and some drop atoms migrate.  The decks:
+tests/decks/drop_wall_data.lmp (the scene), tests/decks/parallel.lmp (the paper's set).
 """
 
 from __future__ import annotations
@@ -15,49 +16,7 @@ import shutil
 import numpy as np
 import pytest
 
-from conftest import read_dump_frames, run_lammps
-
-PREP = """
-units lj
-atom_style atomic
-boundary p p f
-lattice fcc 39.2
-region box block 0 8 0 8 0 11
-create_box 2 box
-region wall block INF INF INF INF 0 2.1
-region drop sphere 1.87 1.87 2.3 1.2 units box
-create_atoms 2 region wall
-create_atoms 1 region drop
-group fluid type 1
-mass * 1.0
-velocity fluid create 0.01 4928 loop geom
-velocity fluid set 0.5 0.2 -0.3 sum yes
-write_data init.data nocoeff
-"""
-
-RUN = """
-units lj
-atom_style atomic
-boundary p p f
-newton ${newton}
-comm_modify vel yes
-read_data init.data
-group fluid type 1
-pair_style pfsph 1.0 cohesion shared
-pair_coeff 1 1 0.05 0.1
-pair_coeff 1 2 0.04 0.1
-pair_coeff 2 2 0.05 0.1
-fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975
-fix nve fluid nve
-timestep 0.005
-%(dtfix)s
-thermo_style custom step dt pe ke
-thermo_modify format float %%.17g
-thermo 1
-dump d all custom %(every)d dump.txt id type proc xu yu zu vx vy vz fx fy fz f_dens[1] f_dens[2]
-dump_modify d sort id format float %%.17g
-run %(steps)d
-"""
+from conftest import deck, model, read_dump_frames, run_lammps
 
 NSTEPS = 100
 
@@ -65,19 +24,16 @@ NSTEPS = 100
 @pytest.fixture(scope="module")
 def initial_data(tmp_path_factory):
     folder = tmp_path_factory.mktemp("prep")
-    run_lammps(PREP, folder)
+    run_lammps(deck("drop_wall_data.lmp"), folder, vars=model("paper"))
     return folder / "init.data"
 
 
 def _run(initial_data, folder, newton, nprocs, steps, adaptive=False):
     folder.mkdir(parents=True, exist_ok=True)
     shutil.copy(initial_data, folder / "init.data")
-    deck = RUN % {
-        "dtfix": "fix dt all pfsph/dt" if adaptive else "",
-        "every": max(steps, 1),
-        "steps": steps,
-    }
-    run = run_lammps(deck, folder, nprocs=nprocs, vars={"newton": newton})
+    variables = {**model("paper"), "newton": newton, "adaptive": "yes" if adaptive else "no",
+                 "every": max(steps, 1), "steps": steps}
+    run = run_lammps(deck("parallel.lmp"), folder, nprocs=nprocs, vars=variables)
     frames = read_dump_frames(folder / "dump.txt")
     return run, frames
 

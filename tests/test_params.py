@@ -35,37 +35,39 @@ def _code_lines(path):
             yield code
 
 
-@pytest.mark.parametrize("deck", sorted(p.name for p in (REPO / "inputs").glob("*.lmp")
+@pytest.mark.parametrize("deck", sorted(str(p.relative_to(REPO)) for p in [*(REPO / "inputs").glob("*.lmp"),
+                                                                         *(REPO / "tests" / "decks").rglob("*.lmp")]
                                         if not p.name.startswith("params_")))
 def test_decks_take_the_model_set_from_the_include_file(deck):
     literals = {f"{params.CALIBRATED.s_ff:g}", f"{params.VDW_SCALE:g}", f"{params.NUMBER_DENSITY:g}"}
-    for code in _code_lines(REPO / "inputs" / deck):
+    for code in _code_lines(REPO / deck):
         for token in re.findall(r"(?<![\w.])\d+\.\d+(?![\w.])", code):
             assert token not in literals, f"{deck}: '{code.strip()}' repeats {token} of pfsph.params"
 
 
 def test_vdw_scale_is_the_liquid_zero_pressure_root():
     model = params.CALIBRATED.eos
-    assert params.VDW_SCALE == pytest.approx(16.9975, abs=5e-5)
+    assert params.VDW_SCALE == pytest.approx(16.9975, abs=5e-5)  # literal: the value docs/model.md quotes
     assert abs(float(model.pressure(params.NUMBER_DENSITY))) < 1e-4
     assert float(model.sound_speed_sq(params.NUMBER_DENSITY)) > 0, "rho0 must lie on the stable (liquid) branch"
-    assert params.PAPER.eos_b * params.PAPER.number_density > 1, "the unscaled paper EOS is singular at 39.2"
-    assert bool(eos.VanDerWaals(1.6, 3.0, 1 / 3).singular(params.NUMBER_DENSITY))
+    assert params.PAPER.eos_b * params.PAPER.number_density > 1, "the unscaled paper EOS is singular at rho0"
+    paper = params.PAPER
+    assert bool(eos.VanDerWaals(paper.eos_kT, paper.eos_a, paper.eos_b).singular(params.NUMBER_DENSITY))
 
 
 def test_eos_agrees_with_the_reference_model():
     from reference_model import LinearEOS, VdwEOS
 
     rho = np.linspace(20.0, 50.0, 31)
-    ours, ref = params.CALIBRATED.eos, VdwEOS(1.6, 3.0, 1.0 / 3.0, params.VDW_SCALE)
+    ours, ref = params.CALIBRATED.eos, VdwEOS(params.PAPER.eos_kT, params.PAPER.eos_a, params.PAPER.eos_b, params.VDW_SCALE)
     np.testing.assert_allclose(ours.pressure(rho), ref.pressure(rho), rtol=1e-13)
     np.testing.assert_allclose(ours.internal_energy(rho), ref.energy(rho), rtol=1e-13)
-    lin, lref = eos.Linear(1.3, 39.2, 0.7), LinearEOS(1.3, 39.2, 0.7)
+    lin, lref = eos.Linear(1.3, params.NUMBER_DENSITY, 0.7), LinearEOS(1.3, params.NUMBER_DENSITY, 0.7)
     np.testing.assert_allclose(lin.pressure(rho), lref.pressure(rho), rtol=1e-13)
     np.testing.assert_allclose(lin.internal_energy(rho), lref.energy(rho), rtol=1e-13)
 
 
-@pytest.mark.parametrize("model", [params.CALIBRATED.eos, eos.Linear(1.3, 39.2, 0.7)])
+@pytest.mark.parametrize("model", [params.CALIBRATED.eos, eos.Linear(1.3, params.NUMBER_DENSITY, 0.7)])
 def test_eos_energy_and_sound_speed_are_derivatives(model):
     rho, d = np.linspace(25.0, 48.0, 12), 1e-5
     du = (model.internal_energy(rho + d) - model.internal_energy(rho - d)) / (2 * d)

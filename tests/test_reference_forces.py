@@ -16,15 +16,21 @@ The short-range repulsion (``pair_coeff I J s mu repulsion F0 rc``) is
 checked the same way, on for two of the three type pairs (so that the loop
 with the term also evaluates a pair without it), and an explicit F0 = 0
 must give the forces of a deck without the keyword bit for bit.
+
+The deck is tests/decks/reference_forces.lmp; the model's parameters reach it as -var (two_types.lmp).
 """
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 import pytest
 
 import reference_model as ref
-from conftest import read_dump, run_lammps, write_data
+from conftest import deck, read_dump, run_lammps, write_data
+
+from pfsph import params
 
 RTOL = 1e-10
 MASSES = np.array([0.0, 1.0, 1.5])
@@ -36,7 +42,8 @@ MU = np.array([[0, 0, 0], [0, 0.10, 0.25], [0, 0.25, 0.05]], dtype=float)
 REP_F0 = np.array([[0, 0, 0], [0, 0.8, 3.0], [0, 3.0, 0.0]], dtype=float)
 REP_RC = np.array([[0, 0, 0], [0, 0.25, 0.3], [0, 0.3, 0.0]], dtype=float)
 
-VDW = ref.VdwEOS(kT=1.6, a=3.0, b=1.0 / 3.0, scale=40.0)
+# the paper's vdW EOS at another scale (40: the densities of this random configuration stay far below scale/b)
+VDW = ref.VdwEOS(kT=params.PAPER.eos_kT, a=params.PAPER.eos_a, b=params.PAPER.eos_b, scale=40.0)
 LINEAR = ref.LinearEOS(c=2.0, rho0=10.0, p0=0.7)
 
 
@@ -51,51 +58,26 @@ def make_config(seed, h, natoms=400, wall_fraction=0.25, box_over_h=3.3):
     return x, v, types, box
 
 
-def pair_style_line(model: ref.Model, keywords: bool) -> str:
-    words = [f"pair_style pfsph {model.h!r}"]
-    if keywords:
-        words.append(f"A {model.A!r} B {model.B!r} h1 {model.f1!r} h2 {model.f2!r}")
-    words.append(f"cohesion {model.cohesion}")
-    return " ".join(words)
+def model_vars(model: ref.Model, keywords=False, zero_repulsion=False) -> dict:
+    """The -var of tests/decks/two_types.lmp for ``model``: pair style, pair_coeff of the three type pairs
+    (the repulsion where the model has one; with ``zero_repulsion`` an explicit F0 = 0 on the others), EOS."""
+    out = {"h": model.h, "cohesion": model.cohesion, "eos": model.eos.fix_args(),
+           "keywords": "yes" if keywords else "no", "A": model.A, "B": model.B, "h1": model.f1, "h2": model.f2,
+           "zero": "yes" if zero_repulsion else "no"}
+    for a, b in ((1, 1), (1, 2), (2, 2)):
+        f0 = float(model.rep_f0[a, b]) if model.rep_f0 is not None else 0.0
+        rc = float(model.rep_rc[a, b]) if f0 > 0.0 else 0.3
+        out.update({f"s{a}{b}": float(model.s[a, b]), f"mu{a}{b}": float(model.mu[a, b]), f"f{a}{b}": f0,
+                    f"rc{a}{b}": rc})
+    return out
 
 
-def coeff_line(model, a, b, zero_repulsion=False):
-    """pair_coeff for types a, b; the repulsion keyword where the model has one."""
-    line = f"pair_coeff {a} {b} {float(S[a, b])!r} {float(MU[a, b])!r}"
-    if model.rep_f0 is not None and model.rep_f0[a, b] > 0.0:
-        line += f" repulsion {float(model.rep_f0[a, b])!r} {float(model.rep_rc[a, b])!r}"
-    elif zero_repulsion:
-        line += " repulsion 0.0 0.3"
-    return line
-
-
-def build_deck(model, keywords=False, constant_rho=None, newton="on", rmass=False, zero_repulsion=False):
-    coeffs = "\n".join(coeff_line(model, a, b, zero_repulsion) for a, b in ((1, 1), (1, 2), (2, 2)))
-    constant = f" constant wall {constant_rho!r}" if constant_rho is not None else ""
-    # per-atom masses (the rmass code path): m = 1 + 0.5 sin(id)^2
-    rmass_lines = (
-        "\nfix pm all property/atom rmass ghost yes"
-        "\nvariable m atom 1.0+0.5*sin(id)^2"
-        "\nset group all mass v_m"
-    ) if rmass else ""
-    return f"""units lj
-atom_style atomic
-boundary p p p
-newton {newton}
-comm_modify vel yes
-read_data config.data{rmass_lines}
-group wall type 2
-{pair_style_line(model, keywords)}
-{coeffs}
-fix dens all pfsph/density {model.eos.fix_args()}{constant}
-fix_modify dens energy no
-thermo_style custom step pe f_dens
-thermo_modify norm no format float %.17g
-run 0
-write_dump all custom dump.txt id type mass x y z vx vy vz fx fy fz f_dens[1] f_dens[2] modify format float %.17g
-fix_modify dens energy yes
-run 0
-"""
+def run_reference(folder, model, keywords=False, constant_rho=None, newton="on", rmass=False, zero_repulsion=False,
+                  nprocs=1):
+    """tests/decks/reference_forces.lmp on folder/config.data."""
+    variables = {**model_vars(model, keywords, zero_repulsion), "newton": newton, "rmass": "yes" if rmass else "no",
+                 "rhoc": constant_rho if constant_rho is not None else 0}
+    return run_lammps(deck("reference_forces.lmp"), folder, nprocs=nprocs, vars=variables)
 
 
 def max_rel_error(got, want):
@@ -116,7 +98,7 @@ def check_case(tmp_path, model, seed, keywords=False, constant_rho=None, nprocs=
     if coincide is not None:
         x[coincide[1]] = x[coincide[0]]
     write_data(tmp_path / "config.data", x, types, MASSES[1:], box, velocities=v)
-    run = run_lammps(build_deck(model, keywords, constant_rho, newton, rmass), tmp_path, nprocs=nprocs)
+    run = run_reference(tmp_path, model, keywords, constant_rho, newton, rmass, nprocs=nprocs)
     dump = read_dump(tmp_path / "dump.txt")
     assert dump.natoms == len(x)
     np.testing.assert_array_equal(dump["type"], types)
@@ -233,8 +215,8 @@ def test_zero_repulsion_is_off(tmp_path):
         folder = tmp_path / label
         folder.mkdir()
         write_data(folder / "config.data", x, types, MASSES[1:], box, velocities=v)
-        run = run_lammps(build_deck(model, zero_repulsion=zero), folder)
-        assert ("repulsion 0.0 0.3" in (folder / "in.lmp").read_text()) == zero
+        run = run_reference(folder, model, zero_repulsion=zero)
+        assert bool(re.search(r"^pair_coeff 1 1 \S+ \S+ repulsion 0.0 0.3$", run.log, re.M)) == zero
         out[label] = (read_dump(folder / "dump.txt"), run.thermo(0)["PotEng"][0])
     (plain, pe_plain), (zero, pe_zero) = out["plain"], out["zero"]
     for col in ("fx", "fy", "fz", "f_dens[1]", "f_dens[2]"):

@@ -18,6 +18,10 @@ mu > 0 ``run 100; run 100`` differs from ``run 200`` (by ~1e-7 in x after
 100 more steps here), as for any velocity-dependent pair style.  Hence
 the restart is compared with an uninterrupted run at mu = 0, and with the
 same split run (restart at the split) at mu > 0.
+
+The decks: tests/decks/drop.lmp (the paper's set) with adapt.lmp or adapt_mu.lmp; drop_wall_data.lmp
+(the scene of the restarts), restart_first.lmp, restart_second.lmp, restart_back.lmp, data_write.lmp,
+data_read.lmp.
 """
 
 from __future__ import annotations
@@ -27,27 +31,10 @@ import shutil
 import numpy as np
 import pytest
 
-from conftest import read_dump, read_dump_frames, run_lammps
+from conftest import deck, model, read_dump, read_dump_frames, run_lammps
 
-HEAD = """
-units lj
-atom_style atomic
-comm_modify vel yes
-lattice fcc 39.2
-region box block 0 6 0 6 0 6 units box
-create_box 1 box
-region drop sphere 3 3 3 1.3 units box
-create_atoms 1 region drop
-mass * 1.0
-velocity all create 0.01 4928 loop geom
-"""
-
-DENS = "fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975\n"
-
-DUMP = """
-dump d all custom 1 forces.txt id x y z fx fy fz
-dump_modify d sort id format float %.17g
-"""
+#: the drop of R = 1.3 h in a box of 6 h (tests/decks/drop.lmp)
+DROP = {"radius": 1.3, "mu": 0.1}
 
 
 # ---------------------------------------------------------------------------
@@ -55,14 +42,12 @@ dump_modify d sort id format float %.17g
 
 
 def _adapt_run(folder, s, adapt_to=None, steps=0, integrate=False, repulsion="", param="s", check=True):
-    text = HEAD + f"pair_style pfsph 1.0 cohesion shared\npair_coeff * * {s} 0.1{repulsion}\n" + DENS
+    """The drop with pair_coeff * * s 0.1 ``repulsion``, ``param`` adapted to ``adapt_to`` (None: not adapted)."""
+    variables = {**model("paper"), **DROP, "s": s, "coeffkw": repulsion, "steps": steps,
+                 "integrate": "yes" if integrate else "no", "setup": deck("adapt.lmp")}
     if adapt_to is not None:
-        text += f"variable ramp equal {adapt_to}\nfix ad all adapt 1 pair pfsph {param} 1 1 v_ramp\n"
-    if integrate:
-        text += "fix nve all nve\ntimestep 0.005\n"
-    text += "thermo_style custom step pe\nthermo_modify format float %.17g\nthermo 1\n"
-    text += DUMP + f"run {steps}\n"
-    run = run_lammps(text, folder, check=check, timeout=60)
+        variables.update(param=param, adapt_to=adapt_to)
+    run = run_lammps(deck("drop.lmp"), folder, vars=variables, check=check, timeout=60)
     if not check:
         return run
     return run.thermo(), read_dump_frames(folder / "forces.txt")
@@ -101,7 +86,7 @@ def test_adapt_s_ramp_every_step(tmp_path):
 
 
 # reaches the nearest neighbours of the fcc drop (0.33 h)
-REPULSION = " repulsion 1.0 0.4"
+REPULSION = "repulsion 1.0 0.4"
 
 
 def test_adapt_s_keeps_repulsion(tmp_path):
@@ -127,8 +112,8 @@ def test_adapt_repulsion_amplitude_ramp(tmp_path):
     """
     steps = 6
     t, frames = _adapt_run(tmp_path / "ramp", 0.05, adapt_to="0.5*step", steps=steps,
-                           repulsion=" repulsion 0.0 0.4", param="repulsion")
-    t_direct, f_direct = _adapt_run(tmp_path / "direct", 0.05, repulsion=f" repulsion {0.5 * steps} 0.4")
+                           repulsion="repulsion 0.0 0.4", param="repulsion")
+    t_direct, f_direct = _adapt_run(tmp_path / "direct", 0.05, repulsion=f"repulsion {0.5 * steps} 0.4")
     pe = t["PotEng"]
     assert len(pe) == steps + 1
     np.testing.assert_allclose(np.diff(pe, 2), 0.0, atol=1e-12 * np.abs(pe).max())
@@ -145,7 +130,7 @@ def test_adapt_repulsion_amplitude_ramp(tmp_path):
     "repulsion,value,message",
     [
         ("", "1.0", "Pair pfsph repulsion amplitude 1 for types 1 1 has no cutoff"),
-        (" repulsion 1.0 0.4", "-1.0", "repulsion amplitude F0 for types 1 1 must be >= 0, not -1"),
+        ("repulsion 1.0 0.4", "-1.0", "repulsion amplitude F0 for types 1 1 must be >= 0, not -1"),
     ],
     ids=["no_cutoff", "negative"],
 )
@@ -156,21 +141,14 @@ def test_adapt_repulsion_bad_amplitude(tmp_path, repulsion, value, message):
 
 
 def test_adapt_unknown_parameter_is_rejected(tmp_path):
-    text = HEAD + "pair_style pfsph 1.0\npair_coeff * * 0.05 0.1\n" + DENS
-    text += "variable ramp equal 0.1\nfix ad all adapt 1 pair pfsph sigma 1 1 v_ramp\nrun 0\n"
-    run = run_lammps(text, tmp_path, check=False, timeout=60)
+    run = _adapt_run(tmp_path, 0.05, adapt_to="0.1", param="sigma", check=False)
     assert run.returncode != 0
     assert "ERROR" in run.output and "sigma" in run.output
 
 
 def test_adapt_mu_reaches_viscous_limit(tmp_path):
-    text = HEAD + "pair_style pfsph 1.0\npair_coeff * * 0.05 0.1\n" + DENS
-    text += "variable m equal 0.1+100*step\nfix ad all adapt 1 pair pfsph mu 1 1 v_m\n"
-    text += "fix nve all nve\nfix dt all pfsph/dt\n"
-    text += "compute rmin all reduce min f_dens[1]\n"
-    text += "thermo_style custom step f_dt[5] c_rmin\nthermo_modify format float %.17g\nthermo 1\n"
-    text += "run 3\n"
-    t = run_lammps(text, tmp_path).thermo()
+    variables = {**model("paper"), **DROP, "s": 0.05, "steps": 3, "setup": deck("adapt_mu.lmp")}
+    t = run_lammps(deck("drop.lmp"), tmp_path, vars=variables).thermo()
     mu = 0.1 + 100.0 * t["Step"]
     expected = t["c_rmin"] / (9.0 * mu)
     np.testing.assert_allclose(t["f_dt[5]"], expected, rtol=1e-12)
@@ -180,74 +158,21 @@ def test_adapt_mu_reaches_viscous_limit(tmp_path):
 # restart
 
 
-RESTART_PREP = """
-units lj
-atom_style atomic
-boundary p p f
-lattice fcc 39.2
-region box block 0 8 0 8 0 11
-create_box 2 box
-region wall block INF INF INF INF 0 2.1
-region drop sphere 1.87 1.87 2.3 1.2 units box
-create_atoms 2 region wall
-create_atoms 1 region drop
-mass * 1.0
-velocity all create 0.01 4928 loop geom
-velocity all set 0.3 0.1 -0.3 sum yes
-write_data init.data nocoeff
-"""
-
-# non-default settings everywhere, so that a restart that lost one shows
-RESTART_PAIR = """
-pair_style pfsph 1.0 A 2.5 B -1.2 h1 0.7 h2 0.95 cohesion each
-pair_coeff 1 1 0.05 ${mu}
-pair_coeff 1 2 0.03 ${mu} repulsion 2.0 0.3
-pair_coeff 2 2 0.07 ${mu}
-"""
-
-RESTART_FIXES = """
-group fluid type 1
-fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975
-fix nve fluid nve
-timestep 0.005
-thermo_style custom step pe ke
-thermo_modify format float %.17g
-thermo 50
-"""
-
-FINAL_DUMP = """
-dump d all custom 1 ${out} id xu yu zu vx vy vz fx fy fz
-dump_modify d sort id format float %.17g first yes
-"""
-
-FIRST = (
-    "units lj\natom_style atomic\nboundary p p f\ncomm_modify vel yes\nread_data init.data\n"
-    + RESTART_PAIR
-    + RESTART_FIXES
-    + "run ${n1}\nwrite_restart state.restart\n"
-    + FINAL_DUMP
-    + "run ${n2}\n"
-)
-
-SECOND = (
-    "comm_modify vel yes\nread_restart state.restart\n" + RESTART_FIXES + FINAL_DUMP + "run ${n2}\n"
-)
-
-
 @pytest.fixture(scope="module")
 def restart_data(tmp_path_factory):
     folder = tmp_path_factory.mktemp("restart_prep")
-    run_lammps(RESTART_PREP, folder)
+    run_lammps(deck("drop_wall_data.lmp"), folder, vars={**model("paper"), "moving": "all", "vx": 0.3, "vy": 0.1,
+                                                          "vz": -0.3})
     return folder / "init.data"
 
 
 def _restart_case(restart_data, folder, mu):
     folder.mkdir(parents=True, exist_ok=True)
     shutil.copy(restart_data, folder / "init.data")
-    common = {"mu": mu}
-    run_lammps(FIRST, folder, vars=dict(common, n1=200, n2=0, out="whole.txt"), name="whole.in")
-    run_lammps(FIRST, folder, vars=dict(common, n1=100, n2=100, out="split.txt"), name="split.in")
-    run_lammps(SECOND, folder, vars=dict(common, n2=100, out="restart.txt"), name="restart.in")
+    common = {**model("paper"), "mu": mu}
+    run_lammps(deck("restart_first.lmp"), folder, vars=dict(common, n1=200, n2=0, out="whole.txt"), name="whole.in")
+    run_lammps(deck("restart_first.lmp"), folder, vars=dict(common, n1=100, n2=100, out="split.txt"), name="split.in")
+    run_lammps(deck("restart_second.lmp"), folder, vars=dict(common, n2=100, out="restart.txt"), name="restart.in")
     return {k: read_dump_frames(folder / f"{k}.txt") for k in ("whole", "split", "restart")}
 
 
@@ -291,9 +216,9 @@ def test_restart_with_viscosity_matches_split_run(restart_data, tmp_path):
 def test_restart_keeps_every_coefficient(restart_data, tmp_path):
     """read_restart restores s, mu and the repulsion of the 1-2 pair (and none for the others)."""
     shutil.copy(restart_data, tmp_path / "init.data")
-    run_lammps(FIRST, tmp_path, vars=dict(mu=0.2, n1=0, n2=0, out="first.txt"), name="first.in")
-    back = "comm_modify vel yes\nread_restart state.restart\n" + RESTART_FIXES + "write_data back.data pair ij\n"
-    run_lammps(back, tmp_path, name="back.in")
+    run_lammps(deck("restart_first.lmp"), tmp_path, vars=dict(model("paper"), mu=0.2, n1=0, n2=0, out="first.txt"),
+               name="first.in")
+    run_lammps(deck("restart_back.lmp"), tmp_path, vars=model("paper"), name="back.in")
     text = (tmp_path / "back.data").read_text()
     block = text.split("PairIJ Coeffs")[1].split("Atoms")[0].split()    # "# pfsph" first
     assert " ".join(block[2:]) == (
@@ -307,39 +232,14 @@ def test_restart_keeps_every_coefficient(restart_data, tmp_path):
 # write_data / read_data
 
 
-DATA_WRITE = """
-units lj
-atom_style atomic
-boundary p p f
-comm_modify vel yes
-read_data init.data
-""" + RESTART_PAIR + RESTART_FIXES + """
-run 20
-write_data state.data pair ${pairmode}
-""" + DUMP.replace("forces.txt", "ref.txt") + """
-run 0
-"""
-
-DATA_READ = """
-units lj
-atom_style atomic
-boundary p p f
-comm_modify vel yes
-pair_style pfsph 1.0 A 2.5 B -1.2 h1 0.7 h2 0.95 cohesion each
-read_data state.data
-""" + RESTART_FIXES + DUMP.replace("forces.txt", "back.txt") + """
-run 0
-"""
-
-
 def test_write_data_pair_ij_restores_coefficients(restart_data, tmp_path):
     shutil.copy(restart_data, tmp_path / "init.data")
-    run_lammps(DATA_WRITE, tmp_path, vars={"mu": 0.2, "pairmode": "ij"}, name="write.in")
+    run_lammps(deck("data_write.lmp"), tmp_path, vars={**model("paper"), "mu": 0.2, "pairmode": "ij"}, name="write.in")
     text = (tmp_path / "state.data").read_text()
     assert "PairIJ Coeffs" in text
     assert "\n1 2 0.029999999999999999 0.20000000000000001 repulsion 2 0.29999999999999999\n" in text
     assert "\n1 1 0.050000000000000003 0.20000000000000001\n" in text
-    run_lammps(DATA_READ, tmp_path, name="read.in")
+    run_lammps(deck("data_read.lmp"), tmp_path, vars=model("paper"), name="read.in")
     ref, back = read_dump(tmp_path / "ref.txt"), read_dump(tmp_path / "back.txt")
     assert np.array_equal(ref["id"], back["id"])
     assert np.array_equal(ref.vec("x", "y", "z"), back.vec("x", "y", "z"))
@@ -350,8 +250,8 @@ def test_write_data_pair_ii_lacks_cross_coefficient(restart_data, tmp_path):
     # the default 'pair ii' writes only I I: pfsph does not mix, so the
     # 1 2 coefficients are missing after read_data and init stops
     shutil.copy(restart_data, tmp_path / "init.data")
-    run_lammps(DATA_WRITE, tmp_path, vars={"mu": 0.2, "pairmode": "ii"}, name="write.in")
+    run_lammps(deck("data_write.lmp"), tmp_path, vars={**model("paper"), "mu": 0.2, "pairmode": "ii"}, name="write.in")
     assert "Pair Coeffs" in (tmp_path / "state.data").read_text()
-    run = run_lammps(DATA_READ, tmp_path, name="read.in", check=False, timeout=60)
+    run = run_lammps(deck("data_read.lmp"), tmp_path, vars=model("paper"), name="read.in", check=False, timeout=60)
     assert run.returncode != 0
     assert "coefficients for types 1 2 are not set" in run.output

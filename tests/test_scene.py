@@ -14,7 +14,7 @@ from pfsph.errors import DumpError, ParameterError
 
 def test_droplet_radius_and_density():
     d = scene.droplet(radius=3.0, seed=1, placement="random")
-    assert d.n_fluid == round(39.2 * 4 / 3 * np.pi * 27)
+    assert d.n_fluid == round(params.NUMBER_DENSITY * 4 / 3 * np.pi * 27)
     r = np.linalg.norm(d.positions, axis=1)
     assert r.max() <= 3.0
     # uniform ball: half of the particles inside r = R / 2^(1/3)
@@ -25,9 +25,9 @@ def test_droplet_from_count_and_lattice():
     d = scene.droplet(n_particles=902, placement="random")
     assert d.metadata["parameters"]["radius"] == pytest.approx(1.77, abs=0.01)  # paper: 902 <-> 1.77 h
     lat = scene.droplet(radius=3.0, placement="lattice")
-    assert lat.n_fluid == pytest.approx(39.2 * 4 / 3 * np.pi * 27, rel=0.05)
+    assert lat.n_fluid == pytest.approx(params.NUMBER_DENSITY * 4 / 3 * np.pi * 27, rel=0.05)
     nn = np.sort(np.linalg.norm(lat.positions[:50, None] - lat.positions[None], axis=-1), axis=1)[:, 1]
-    assert nn.min() == pytest.approx((4 / 39.2) ** (1 / 3) / np.sqrt(2), rel=1e-6)
+    assert nn.min() == pytest.approx((4 / params.NUMBER_DENSITY) ** (1 / 3) / np.sqrt(2), rel=1e-6)
 
 
 def test_flat_wall_density_and_thickness():
@@ -36,7 +36,7 @@ def test_flat_wall_density_and_thickness():
     assert z.max() - z.min() >= 1.0
     layers = np.unique(np.round(z, 6)).size
     volume = 8.0 * 6.0 * layers * w.metadata["parameters"]["layer_spacing"]
-    assert w.n_wall / volume == pytest.approx(39.2, rel=1e-9)
+    assert w.n_wall / volume == pytest.approx(params.NUMBER_DENSITY, rel=1e-9)
     # tiles the periodic box: x spacing divides the box
     xs = np.unique(np.round(w.positions[:, 0], 6))
     assert np.allclose(np.diff(xs), 8.0 / xs.size)
@@ -94,7 +94,7 @@ def test_prewet_film_mass_per_area():
     w = scene.flat_wall(8.0, 8.0)
     wet = scene.prewet(w, 0.4, seed=3, placement="random")
     film = wet.positions[wet.types == 1]
-    assert len(film) == pytest.approx(39.2 * 0.4 * 64, abs=1)
+    assert len(film) == pytest.approx(params.NUMBER_DENSITY * 0.4 * 64, abs=1)
     above = film[:, 2] - w.metadata["wall_top"]
     assert above.min() > 0 and above.max() <= 0.4
 
@@ -180,7 +180,7 @@ def test_carving(tmp_path):
     box = scene.random_box(6.0, seed=5)
     data, _ = box.write(tmp_path / "bulk.data")
     drop = scene.carve_droplet(data, 2.0)
-    assert drop.n_fluid == pytest.approx(39.2 * 4 / 3 * np.pi * 8, rel=0.1)
+    assert drop.n_fluid == pytest.approx(params.NUMBER_DENSITY * 4 / 3 * np.pi * 8, rel=0.1)
     assert np.linalg.norm(drop.positions, axis=1).max() <= 2.0
     with pytest.raises(ParameterError, match="does not fit"):
         scene.carve_droplet(box, 3.5)
@@ -231,7 +231,7 @@ def test_prewet_lattice_layers_fill_from_the_bottom():
     for t, layers in ((0.2, 1), (0.3, 2), (0.5, 2), (0.9, 4)):
         wet = scene.prewet(w, t, seed=4)
         film = wet.positions[wet.types == 1]
-        assert len(film) == round(39.2 * t * 64) and wet.film["layers"] == layers
+        assert len(film) == round(params.NUMBER_DENSITY * t * 64) and wet.film["layers"] == layers
         levels, counts = np.unique(np.round(film[:, 2] - top, 6), return_counts=True)
         np.testing.assert_allclose(levels, (0.5 + np.arange(layers)) * a, atol=1e-6)
         assert all(c == nx * ny for c in counts[:-1]) and counts[-1] <= nx * ny  # full layers, then the rest

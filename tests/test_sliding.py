@@ -32,7 +32,7 @@ from pfsph.analysis import sliding, synthetic
 from pfsph.analysis.kinematics import velocity_plateau
 from pfsph.errors import ParameterError
 from pfsph.lammps_log import step_times
-from pfsph.params import spacing
+from pfsph.params import NUMBER_DENSITY, spacing
 from pfsph.run import LammpsRunError, run_deck
 from pfsph.decks import find_deck
 
@@ -246,7 +246,7 @@ def test_smoke_drop_accelerates_reaches_a_plateau_and_runs_downhill(smoke_runs):
     assert early < 0.3 * s["v"]
     assert s["plateau"]["t_start"] > run.times[0]
     assert s["shape"] in sliding.SHAPES and s["trail_fraction"] < 0.05
-    assert s["re"] == pytest.approx(39.2 * s["v"] * s["volume"] ** (1 / 3) / SMOKE["mu"])
+    assert s["re"] == pytest.approx(NUMBER_DENSITY * s["v"] * s["volume"] ** (1 / 3) / SMOKE["mu"])
     assert s["v_mm_s"] > 0 and s["time_source"] == "log"
 
 

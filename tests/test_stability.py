@@ -19,10 +19,11 @@ from pfsph.stability import FAILED, INACCURATE, NOT_STATIONARY, STABLE, classify
 REPO = Path(__file__).resolve().parents[1]
 
 HEADER = "   Step          Time            Dt          Atoms        KinEng         v_zc          v_leak    "
-# the echo of the sessile deck's wall choice: one line, quoting a deck's ERROR message
-IF_LINE = ('if "${wall} == constant" then   "fix dens all pfsph/density eos vdw 1.6 3 0.333 scale 16.9975 constant '
-           'wall 39.2" elif "${wall} == summed"   "fix dens all pfsph/density eos vdw 1.6 3 0.333 scale 16.9975" '
-           'else   "print \'ERROR: wall must be summed or constant, not ${wall}\'"   "quit 1"')
+# the echo of the sessile deck's wall choice: one line, quoting a deck's ERROR message (as LAMMPS echoes an if:
+# the commands in quotes before their variables are substituted)
+IF_LINE = ('if "${wall} == constant" then   "fix dens all pfsph/density eos vdw ${kT} ${avdw} ${bvdw} scale ${scale} '
+           'constant wall ${rhowall}" elif "${wall} == summed"   "fix dens all pfsph/density eos vdw ${kT} ${avdw} '
+           '${bvdw} scale ${scale}" else   "print \'ERROR: wall must be summed or constant, not ${wall}\'"   "quit 1"')
 PREAMBLE = """LAMMPS (22 Jul 2025 - Update 4)
 variable        wall index constant
 """ + IF_LINE + """

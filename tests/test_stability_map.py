@@ -22,6 +22,7 @@ import pytest
 from conftest import REPO
 
 from pfsph.campaign import ResultsTable
+from pfsph.params import spacing
 from pfsph.lammps_log import scan_log
 from pfsph.stability import FAILED, INACCURATE, STABLE
 
@@ -183,7 +184,7 @@ def test_committed_laptop_table_is_what_the_docs_say():
     # particle pairing (docs/stability.md): none at mu >= 0.1, more than the 1 % tolerance at mu <= 0.01
     assert float(rows["dt-f1-ac1"]["paired_max"]) == float(rows["mu0.1"]["paired_max"]) == 0.0
     assert all(float(rows[f"mu{m}"]["paired_max"]) > 0.01 for m in ("0.01", "0.003", "0.001"))
-    assert float(rows["mu0.001"]["nn_min"]) < 0.5 * 39.2 ** (-1 / 3) < float(rows["dt-f1-ac1"]["nn_min"])
+    assert float(rows["mu0.001"]["nn_min"]) < 0.5 * spacing() < float(rows["dt-f1-ac1"]["nn_min"])
     assert cls["R1"] == (INACCURATE, "check-warning")
     assert all(cls[f"R{r}"] == (STABLE, "-") for r in ("1.25", "1.75", "2"))
     assert cls["S0.8"] == cls["S0.9"] == (INACCURATE, "classifier")

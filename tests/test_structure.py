@@ -6,8 +6,9 @@ import pytest
 from pfsph import dumpio
 from pfsph.analysis import structure as st
 from pfsph.errors import ParameterError
+from pfsph.params import NUMBER_DENSITY
 
-RHO = 39.2
+RHO = NUMBER_DENSITY
 
 
 def fcc(cells, density=RHO):

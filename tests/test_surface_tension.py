@@ -7,11 +7,12 @@ from pfsph import dumpio, scene
 from pfsph.analysis import surface_tension as st
 from pfsph.analysis import synthetic
 from pfsph.errors import DumpError, FitError, ParameterError
+from pfsph.params import NUMBER_DENSITY, PAPER
 
 
 def _drop_dump(path, radius, pressure, seed=0, shift=(0.0, 0.0, 0.0), columns=True, placement="random"):
     d = scene.droplet(radius=radius, seed=seed, placement=placement)
-    n = 39.2
+    n = NUMBER_DENSITY
     box_len = 2 * radius + 6.0
     pos = d.positions + box_len / 2 + np.asarray(shift)
     pos[:, :2] = np.mod(pos[:, :2], box_len)
@@ -37,7 +38,7 @@ def test_sigma_from_known_pressure(tmp_path):
 
 def test_sigma_from_slope_over_drops(tmp_path):
     radii = np.array([3.0, 4.0, 5.0])
-    sigma = 0.25
+    sigma = PAPER.sigma
     pressures = []
     for i, r in enumerate(radii):
         _drop_dump(tmp_path / f"d{i}.dump", r, 2 * sigma / r, seed=i, placement="lattice")

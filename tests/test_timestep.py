@@ -10,7 +10,8 @@ Every step the run dumps v, f and the density; the five limits
 
 are recomputed in Python from the dump of step n and compared with the
 fix's global vector printed by thermo at step n (the step chosen at the end
-of step n, used for step n+1).  Each case makes another criterion bind.
+of step n, used for step n+1).  Each case makes another criterion bind.  The deck:
+tests/decks/drop.lmp (the paper's set, two atom types) with tests/decks/timestep.lmp.
 """
 
 from __future__ import annotations
@@ -20,49 +21,33 @@ import math
 import numpy as np
 import pytest
 
-from conftest import read_dump_frames, run_lammps
+from conftest import deck, model, read_dump_frames, run_lammps
+
+from pfsph import params
 
 H = 1.0
-KT, A, B, SCALE = 1.6, 3.0, 0.3333333333, 16.9975
+#: the vdW EOS as the deck has it: the variables of the include file (inputs/params_paper.lmp), written from
+#: pfsph.params (b to 10 decimals there: the limits are compared to 1e-12)
+_SET = params.PAPER_LITERAL.lammps_variables()
+KT, A, B, SCALE = (float(_SET[name][0]) for name in ("kT", "avdw", "bvdw", "scale"))
 NSTEPS = 15
 
-DECK = """
-units lj
-atom_style atomic
-comm_modify vel yes
-lattice fcc 39.2
-region box block 0 6 0 6 0 6 units box
-create_box 2 box
-region drop sphere 3 3 3 1.6 units box
-create_atoms 1 region drop
-mass * 1.0
-velocity all create 0.01 4928 loop geom
-%(velocity)s
-pair_style pfsph 1.0 cohesion shared
-pair_coeff * * 0.05 %(mu)s
-fix dens all pfsph/density eos vdw 1.6 3.0 0.3333333333 scale 16.9975
-fix nve all nve
-fix dt all pfsph/dt %(dtargs)s
-thermo_style custom step time dt f_dt f_dt[1] f_dt[2] f_dt[3] f_dt[4] f_dt[5] f_dt[6] f_dt[7]
-thermo_modify format float %%.17g
-thermo 1
-dump d all custom 1 dump.txt id mass vx vy vz fx fy fz f_dens[1]
-dump_modify d sort id format float %%.17g
-run %(steps)d
-"""
+
+def run_drop(tmp_path, settings, steps):
+    """The drop (R = 1.6 h, box 6 h, two atom types) with ``settings`` (mu, dtargs, the velocity)."""
+    variables = {**model("paper"), "types": 2, "steps": steps, "setup": deck("timestep.lmp"), **settings}
+    return run_lammps(deck("drop.lmp"), tmp_path, vars=variables)
+
 
 COEFFS_DEFAULT = {"cv": 0.25, "ca": 0.25, "cmu": 1.0, "cs": 0.25, "dtmax": math.inf}
 
 # name -> (deck settings, the criterion that must bind: 1..5)
 CASES = {
-    "acoustic_default": (dict(velocity="", mu="0.1", dtargs=""), 4),
-    "viscous_huge_mu": (dict(velocity="", mu="2000.0", dtargs=""), 3),
-    "dtmax_tiny": (dict(velocity="", mu="0.1", dtargs="dtmax 1e-4"), 5),
-    "velocity_fast_drop": (
-        dict(velocity="velocity all set 20.0 -10.0 5.0 sum yes", mu="0.1", dtargs="cv 0.1"),
-        1,
-    ),
-    "acceleration_small_ca": (dict(velocity="", mu="0.1", dtargs="ca 0.002"), 2),
+    "acoustic_default": (dict(mu="0.1", dtargs=""), 4),
+    "viscous_huge_mu": (dict(mu="2000.0", dtargs=""), 3),
+    "dtmax_tiny": (dict(mu="0.1", dtargs="dtmax 1e-4"), 5),
+    "velocity_fast_drop": (dict(vset="yes", vx=20.0, vy=-10.0, vz=5.0, mu="0.1", dtargs="cv 0.1"), 1),
+    "acceleration_small_ca": (dict(mu="0.1", dtargs="ca 0.002"), 2),
 }
 
 
@@ -99,7 +84,7 @@ def _coeffs(dtargs):
 @pytest.mark.parametrize("case", list(CASES))
 def test_dt_is_min_of_criteria(case, tmp_path):
     settings, binding = CASES[case]
-    run = run_lammps(DECK % dict(settings, steps=NSTEPS), tmp_path)
+    run = run_drop(tmp_path, settings, NSTEPS)
     thermo = run.thermo()
     frames = read_dump_frames(tmp_path / "dump.txt")
     assert len(frames) == NSTEPS + 1 == len(thermo["Step"])
@@ -129,7 +114,6 @@ def test_dt_is_min_of_criteria(case, tmp_path):
 
 def test_unbounded_limits_are_inf(tmp_path):
     # mu = 0 and no dtmax: the viscous and dtmax limits are reported as inf
-    settings = dict(velocity="", mu="0.0", dtargs="")
-    thermo = run_lammps(DECK % dict(settings, steps=2), tmp_path).thermo()
+    thermo = run_drop(tmp_path, dict(mu="0.0", dtargs=""), 2).thermo()
     assert np.all(np.isinf(thermo["f_dt[5]"])) and np.all(np.isinf(thermo["f_dt[7]"]))
     assert np.all(np.isfinite(thermo["f_dt[3]"])) and np.all(np.isfinite(thermo["f_dt[6]"]))

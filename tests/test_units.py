@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from pfsph.errors import ParameterError
+from pfsph.params import NUMBER_DENSITY, PAPER
 from pfsph.units import PAPER_UNITS, ModelUnits
 
 
@@ -11,7 +12,7 @@ def test_paper_base_units():
     assert PAPER_UNITS.length_m == pytest.approx(0.357e-3, rel=2e-3)
     assert PAPER_UNITS.time_s == pytest.approx(6.458e-5, rel=1e-3)
     # 39.2 particles of mass 1 per h^3 is water
-    assert PAPER_UNITS.to_si(39.2, "density") == pytest.approx(1000.0)
+    assert PAPER_UNITS.to_si(NUMBER_DENSITY, "density") == pytest.approx(1000.0)
 
 
 def test_paper_correspondences():
@@ -22,12 +23,12 @@ def test_paper_correspondences():
     assert PAPER_UNITS.to_si(0.3, "length") * 1e6 == pytest.approx(107, abs=1)
     assert PAPER_UNITS.to_si(0.5, "length") * 1e6 == pytest.approx(178.5, abs=1)
     # g = 0.0001139 is close to Earth's gravity, sigma = 0.25 close to water
-    assert PAPER_UNITS.to_si(0.0001139, "acceleration") == pytest.approx(9.75, abs=0.05)
+    assert PAPER_UNITS.to_si(PAPER.g_sliding, "acceleration") == pytest.approx(9.75, abs=0.05)
     assert PAPER_UNITS.to_si(0.25, "surface_tension") == pytest.approx(0.0696, abs=0.001)
 
 
 def test_round_trip_every_dimension():
-    values = np.array([1e-4, 0.25, 39.2, 7.0])
+    values = np.array([1e-4, 0.25, NUMBER_DENSITY, 7.0])
     for dim in ("length", "time", "mass", "velocity", "pressure", "dynamic_viscosity", (1, -2, 3)):
         back = PAPER_UNITS.from_si(PAPER_UNITS.to_si(values, dim), dim)
         np.testing.assert_allclose(back, values, rtol=1e-12)

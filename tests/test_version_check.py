@@ -23,7 +23,7 @@ from pathlib import Path
 import pytest
 
 import conftest
-from conftest import run_lammps
+from conftest import deck, run_lammps
 
 MESSAGE = re.compile(
     r"ERROR: pfsph plugin was built for LAMMPS version '([^']+)' but is loaded into LAMMPS "
@@ -31,14 +31,7 @@ MESSAGE = re.compile(
 )
 
 # the plugin list before and after the load, then a pfsph command
-DECK = """
-plugin list
-print "--- load ---"
-plugin load {plugin}
-plugin list
-print "--- after ---"
-pair_style pfsph 1.0
-"""
+DECK = deck("version_check.lmp")
 
 
 def _plugin_under_test() -> Path:
@@ -72,7 +65,7 @@ def test_plugin_refuses_foreign_lammps(tmp_path, monkeypatch):
     foreign = os.environ["PFSPH_FOREIGN_LMP"]
     monkeypatch.setattr(conftest, "LMP", Path(foreign))
     monkeypatch.setattr(conftest, "PLUGIN", "")
-    run = run_lammps(DECK.format(plugin=plugin), tmp_path, check=False)
+    run = run_lammps(DECK, tmp_path, vars={"plugin": plugin}, check=False)
     _check_refused(run, foreign)
 
 
@@ -80,7 +73,7 @@ def test_plugin_refuses_foreign_lammps(tmp_path, monkeypatch):
 def test_foreign_plugin_is_refused(tmp_path, monkeypatch):
     """A plugin built for another version, loaded into the LAMMPS under test."""
     monkeypatch.setattr(conftest, "PLUGIN", "")
-    run = run_lammps(DECK.format(plugin=os.environ["PFSPH_FOREIGN_PLUGIN"]), tmp_path, check=False)
+    run = run_lammps(DECK, tmp_path, vars={"plugin": os.environ["PFSPH_FOREIGN_PLUGIN"]}, check=False)
     _check_refused(run, conftest.LMP)
     if not _pfsph_entries(run.output):
         # nothing else provides pfsph in this lmp: the pair style must be unknown

@@ -83,7 +83,7 @@ def slide_data(tmp_path_factory):
 def run_slide(folder, data, economy, params="calibrated", nprocs=1, wallstore="no", **more):
     """The deck for 500 steps; returns (log text, fluid-and-wall frame of the last step)."""
     variables = {**SLIDE, "data": data, "economy": economy, "wallstore": wallstore,
-                 "params": include_path(params), **more}
+                 "params": include_path(params), "inputs": DECK.parent, **more}
     run = run_lammps(DECK.read_text(), folder, nprocs=nprocs, vars=variables, name="slide.lmp",
                      timeout=300)
     return run.log, read_restart(folder, f"slide.{STEPS}.restart")
@@ -358,7 +358,8 @@ def test_triclinic_box_is_refused(tmp_path, error_data):
 
 
 def test_deck_refuses_an_unknown_economy(tmp_path, slide_data):
-    variables = {**SLIDE, "data": slide_data, "economy": "maybe", "params": include_path("calibrated")}
+    variables = {**SLIDE, "data": slide_data, "economy": "maybe", "params": include_path("calibrated"),
+                 "inputs": DECK.parent}
     run = run_lammps(DECK.read_text(), tmp_path, vars=variables, check=False)
     assert run.returncode != 0 and "ERROR: economy must be yes or no, not maybe" in run.output
 
@@ -448,7 +449,8 @@ def test_a_run_resumed_with_the_wall_store_follows_the_uninterrupted_one(tmp_pat
     held = re.search(r"^\s+200\s+\S+\s+\S+\s+(\d+)\s", log_a, re.M)
     assert int(held.group(1)) < len(mid["id"])
     variables = {**SLIDE, "data": slide_data, "economy": "yes", "wallstore": "yes", "restart_every": 250, "mu": 0.0,
-                 "params": include_path("calibrated"), "restart": "slide.250.restart", "prefix": "resumed"}
+                 "params": include_path("calibrated"), "inputs": DECK.parent, "restart": "slide.250.restart",
+                 "prefix": "resumed"}
     resumed = run_lammps(DECK.read_text(), tmp_path, vars=variables, name="resume.lmp", timeout=300)
     assert "sliding drop: start at step 250" in resumed.log
     last_b = read_restart(tmp_path, f"resumed.{STEPS}.restart")
@@ -537,7 +539,8 @@ def test_the_stability_scan_reads_a_wall_store_log():
 
 
 def test_deck_refuses_an_unknown_wallstore(tmp_path, slide_data):
-    variables = {**SLIDE, "data": slide_data, "wallstore": "maybe", "params": include_path("calibrated")}
+    variables = {**SLIDE, "data": slide_data, "wallstore": "maybe", "params": include_path("calibrated"),
+                 "inputs": DECK.parent}
     run = run_lammps(DECK.read_text(), tmp_path, vars=variables, check=False)
     assert run.returncode != 0 and "ERROR: wallstore must be yes or no, not maybe" in run.output
 

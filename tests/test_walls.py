@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from conftest import read_dump, run_lammps, step0_deck
+from conftest import STEP0, read_dump, run_lammps
 
 from pfsph import cli, params, scene
 from pfsph.errors import ParameterError
@@ -129,7 +129,8 @@ def naive_cut(full, depth=1.0):
                        full.surface, height_map=full.height_map, density=full.density)
 
 
-STEP0 = step0_deck(0.05)
+#: the fluid-wall strength of the step-0 comparisons (tests/decks/step0.lmp)
+SSF = 0.05
 
 
 def wetted(wall, drop):
@@ -161,7 +162,7 @@ def wet_rough_walls():
 def step0(folder, placed, model):
     data = folder / "wall.data"
     placed.write(data)
-    run_lammps(STEP0, folder, vars={"data": data, "params": include_path(model)}, timeout=120)
+    run_lammps(STEP0, folder, vars={"data": data, "params": include_path(model), "ssf": SSF}, timeout=120)
     frame = read_dump(folder / "forces.txt")
     return frame
 
@@ -324,7 +325,7 @@ def test_fine_wall_of_equal_mass_density(tmp_path):
     assert ax == pytest.approx(78.4 ** (-1 / 3), rel=0.03)
     layers = np.unique(np.round(fine.positions[:, 2], 9)).size
     mass_density = 0.5 * fine.n_wall / (12.0 * 12.0 * layers * az)
-    assert mass_density == pytest.approx(39.2, rel=1e-9)
+    assert mass_density == pytest.approx(params.NUMBER_DENSITY, rel=1e-9)
     assert fine.metadata["parameters"]["mass"] == 0.5
     drop = scene.droplet(radius=2.0)
     placed = scene.place_droplet(fine, drop, gap=0.5)
@@ -334,7 +335,7 @@ def test_fine_wall_of_equal_mass_density(tmp_path):
     assert data_masses(data) == {1: 1.0, 2: 0.5}
     assert json.loads(meta.read_text())["masses"] == {"1": 1.0, "2": 0.5}
     wet = scene.prewet(fine, 0.3)
-    assert wet.masses == fine.masses and wet.n_fluid == pytest.approx(39.2 * 0.3 * 144, abs=1)
+    assert wet.masses == fine.masses and wet.n_fluid == pytest.approx(params.NUMBER_DENSITY * 0.3 * 144, abs=1)
     with pytest.raises(ParameterError, match="wall mass must be positive"):
         scene.flat_wall(6.0, 6.0, mass=0.0)
 
@@ -380,7 +381,7 @@ def test_amorphous_wall_density_and_nearest_distance(amorphous):
     assert z.min() >= 0.0 and z.max() == top
     # number density away from the bounding planes
     inner = (z > 0.3 * top) & (z < 0.7 * top)
-    assert np.count_nonzero(inner) / (64.0 * 0.4 * top) == pytest.approx(39.2, rel=0.1)
+    assert np.count_nonzero(inner) / (64.0 * 0.4 * top) == pytest.approx(params.NUMBER_DENSITY, rel=0.1)
     # nearest distance, periodic in x and y, by brute force over all pairs
     a = params.spacing()
     pos = amorphous.positions
@@ -426,7 +427,7 @@ def test_amorphous_wall_refuses_a_distance_it_cannot_reach():
 
 def test_random_placement_is_unchanged():
     w = scene.flat_wall(6.0, 6.0, placement="random", seed=2)
-    nx, ny, ax, ay, az = column_grid(6.0, 6.0, 39.2)
+    nx, ny, ax, ay, az = column_grid(6.0, 6.0, params.NUMBER_DENSITY)
     nlayers = math.ceil(1.0 / az - 1e-9) + 1
     expected = np.random.default_rng(2).random((nx * ny * nlayers, 3)) * [6.0, 6.0, (nlayers - 1) * az]
     np.testing.assert_array_equal(w.positions, expected)
@@ -447,8 +448,8 @@ def test_cli_amorphous_wall(tmp_path, capsys):
 
 #: stages of inputs/sliding_drop.lmp for an R = 1.5 h drop at 80 deg (s_sf 0.035): g ten times the paper's so
 #: that it reaches about 0.05 h per time unit on the smooth wall within 1500 steps of slide
-ROUGH_SLIDE = {"s_sf": 0.035, "alpha": 90, "mu": 0.1, "g": 0.001, "eq": 100, "land": 300, "settle": 200,
-               "hold": 100, "tilt": 200, "steps": 1500, "every": 100, "restart_every": 5000}
+ROUGH_SLIDE = {"s_sf": params.S_SF_FOR_PAPER_THETA[80.0], "alpha": 90, "mu": 0.1, "g": 0.001, "eq": 100, "land": 300,
+               "settle": 200, "hold": 100, "tilt": 200, "steps": 1500, "every": 100, "restart_every": 5000}
 
 
 def slide_velocity(folder, wall, extra=()):

@@ -30,6 +30,7 @@ from pathlib import Path
 import pytest
 
 from pfsph import workflow as wf
+from pfsph.params import NUMBER_DENSITY, S_SF_FOR_PAPER_THETA
 from pfsph.errors import ParameterError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -169,7 +170,7 @@ def test_bad_grid_is_an_error(campaign, key, value, message):
 
 def test_theta0_maps_to_the_calibrated_s_sf():
     runs = wf.grid(CONFIG, "paper", "sliding")
-    assert {(r.theta0, r.s_sf) for r in runs} == {(60.0, 0.06), (80.0, 0.035), (110.0, 0.01)}
+    assert {(r.theta0, r.s_sf) for r in runs} == set(S_SF_FOR_PAPER_THETA.items())
     assert runs[0].key == "R1.77_ssf0.06_a10_mu0.01"
 
 
@@ -183,8 +184,8 @@ def test_resolution_size_scales_gravity_and_stages_with_the_radius():
     assert big["g"] == pytest.approx(ref["g"] * (2.0 / 3.0) ** 2, rel=1e-5)
     assert big["steps"] == round(ref["steps"] * 2.25) and isinstance(big["steps"], int)
     assert big["mu"] == ref["mu"] and big["eq"] == ref["eq"]  # not named: unchanged
-    assert (bond_number_prime(39.2, big["g"], 3.0, 0.25, 90) ==
-            pytest.approx(bond_number_prime(39.2, ref["g"], 2.0, 0.25, 90), rel=1e-5))
+    assert (bond_number_prime(NUMBER_DENSITY, big["g"], 3.0, 0.25, 90) ==
+            pytest.approx(bond_number_prime(NUMBER_DENSITY, ref["g"], 2.0, 0.25, 90), rel=1e-5))
     assert wf.run_steps(c, 3.0) > wf.run_steps(c, 2.0) == wf.run_steps(c)
     crit = wf.run_config(CONFIG, "resolution", "critical")
     small = wf.run_vars(crit, 1.5)
