@@ -22,7 +22,7 @@ paper's statement for the angle: broken for theta0 >= 60 deg; the paper's stable
 calibrated s_sf.
 
 Sizes: ``smoke`` (box 4 h, T = 0.5 h, s_sf 0.01 and 0.06, 800 free steps: about 2 core-s; used by
-``tests/test_film_stability.py``) and ``laptop`` (box 12 h, the whole grid, up to t = 400).  Rows go to
+``tests/toolkit/test_film_stability.py``) and ``laptop`` (box 12 h, the whole grid, up to t = 400).  Rows go to
 ``results/films/film_stability_<SIZE>.csv`` with ``wall_s`` and ``core_s`` (CPU seconds of LAMMPS) per
 run, and the frames of every run (covered fraction, patches, largest hole, highest fluid) to
 ``results/films/film_stability_<SIZE>_frames.csv``; runs already in the table are not run again, a run

@@ -38,7 +38,7 @@ The planes and lines (:func:`points`):
 thermo step: how far a failed run got; -1: no thermo row) with the baseline point ``dt-f1-ac1``.
 
 Sizes: ``smoke`` (two points, f = 1 and f = 8 without the acoustic limit, short stages: about 30 s; used by
-``tests/test_stability_map.py``) and ``laptop`` (all planes and lines, 56 runs).  Rows go to
+``tests/campaigns/test_stability_map.py``) and ``laptop`` (all planes and lines, 56 runs).  Rows go to
 ``results/stability/map_<SIZE>.csv`` with ``wall_s`` and ``core_s`` (CPU seconds of LAMMPS) per run; runs
 already in the table are not run again.  Run folders: ``runs/stability/<SIZE>/<name>/`` (not committed).
 """

@@ -17,7 +17,7 @@ that film on the dumps of the dry sliding campaign (``inputs/sliding_drop.lmp`` 
   in h and in um (:data:`pfsph.units.PAPER_UNITS`, h = 0.357 mm); the **covered fraction** is
   covered cells / all cells.  Cells of 0.5 h read one full layer of particles (thickness a = 0.294 h)
   as 0.287 h; larger cells hold the film's edge in cells it covers only in part, and read less
-  (0.227 h at 1 h, 0.16 h at 2 h, for a 3.5 x 8 h patch: ``tests/test_film.py``);
+  (0.227 h at 1 h, 0.16 h at 2 h, for a 3.5 x 8 h patch: ``tests/toolkit/test_film.py``);
 * the **trail** is the film behind the drop's rear (upstream, -x); the rest lies beside or ahead
   of the drop (its rim or its spreading foot);
 * the numbers are those of the last frame and, ``*_late``, means over the last quarter of the

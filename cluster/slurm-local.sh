@@ -5,7 +5,7 @@
 #   cluster/slurm-local.sh status    # sinfo / squeue
 #   cluster/slurm-local.sh stop      # stop the daemons this script started (by their pid files)
 #
-# For testing the Snakemake Slurm profile (tests/test_workflow.py, docs/cluster.md), not for production.
+# For testing the Snakemake Slurm profile (tests/campaigns/test_workflow.py, docs/cluster.md), not for production.
 # What it needs beyond the usual settings (measured with Debian 12's slurm-wlm 22.05, munge 0.5.15):
 #   ProctrackType=proctrack/linuxproc and TaskPlugin=task/none (no cgroups in containers),
 #   one node with the machine's CPUs (2 here) and its memory (RealMemory, so that --mem requests fit).

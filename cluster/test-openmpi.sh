@@ -3,7 +3,7 @@
 # check against the Open MPI builds of cluster/build-lammps-openmpi.sh, for
 # each LAMMPS version of PFSPH_LAMMPS (default "2025"): pfsph as a plugin of
 # the installed LAMMPS, and pfsph compiled into LAMMPS.  Where that LAMMPS
-# has the OPENMP package (2025), also the /omp styles' tests (tests/test_omp.py:
+# has the OPENMP package (2025), also the /omp styles' tests (tests/plugin/test_omp.py:
 # -sf omp, package omp, 2 Open MPI ranks x 2 threads), plugin and in-tree.
 #   cluster/test-openmpi.sh [pytest arguments]      (run by `make test-openmpi`)
 #   PFSPH_LAMMPS="2025 2021" cluster/test-openmpi.sh   (`make test-openmpi-2021`: 2021 alone)
@@ -20,7 +20,7 @@ VERSIONS="${PFSPH_LAMMPS:-2025}"
 SYNTAX="${PFSPH_SYNTAX-2021}"
 
 t_all=$SECONDS
-CORE=(tests/test_reference_forces.py tests/test_parallel.py tests/test_restart_adapt.py)
+CORE=(tests/plugin/test_reference_forces.py tests/plugin/test_parallel.py tests/plugin/test_restart_adapt.py)
 WHEEL_PLUGIN="$("$PY" -c 'from pfsph.plugin import plugin_path; print(plugin_path())')"
 WHEEL_LMP="$(dirname "$PY")/lmp"
 
@@ -46,14 +46,14 @@ for v in $VERSIONS; do
   . <(PFSPH_LAMMPS="$v" cluster/build-lammps-openmpi.sh env 2>/dev/null)
   echo "=== Open MPI builds of LAMMPS $PFSPH_OPENMPI_LAMMPS_VERSION ready after $((SECONDS - t0)) s"
   OMP=()
-  case " $PFSPH_OPENMPI_PACKAGES " in *" OPENMP "*) OMP=(tests/test_omp.py) ;; esac
+  case " $PFSPH_OPENMPI_PACKAGES " in *" OPENMP "*) OMP=(tests/plugin/test_omp.py) ;; esac
   export PFSPH_MPIEXEC="$PFSPH_OPENMPI_MPIEXEC"
 
   # the foreign LAMMPS and plugin of the version check: the wheel's (22 Jul 2025)
   PFSPH_LMP="$PFSPH_OPENMPI_LMP" PFSPH_PLUGIN="$PFSPH_OPENMPI_PLUGIN" \
     PFSPH_FOREIGN_LMP="$WHEEL_LMP" PFSPH_FOREIGN_PLUGIN="$WHEEL_PLUGIN" \
     stage "$PFSPH_OPENMPI_LAMMPS_VERSION plugin: $PFSPH_OPENMPI_PLUGIN in $PFSPH_OPENMPI_LMP" \
-    "${CORE[@]}" "${OMP[@]}" tests/test_version_check.py "$@"
+    "${CORE[@]}" "${OMP[@]}" tests/plugin/test_version_check.py "$@"
 
   PFSPH_LMP="$PFSPH_OPENMPI_INTREE_LMP" PFSPH_PLUGIN="" \
     stage "$PFSPH_OPENMPI_LAMMPS_VERSION in-tree: $PFSPH_OPENMPI_INTREE_LMP" \

@@ -405,7 +405,7 @@ STEP0 = DECKS / "step0.lmp"
 def step0_deck(s_sf: float, extra: str = "") -> str:
     """The text of :data:`STEP0` at fluid-wall strength ``s_sf``, ``extra`` before the integrator.
 
-    Only for a test that still formats its deck (tests/test_wall_economy.py); a test runs
+    Only for a test that still formats its deck (tests/plugin/test_wall_economy.py); a test runs
     ``STEP0`` itself with ``vars={"ssf": s_sf, "setup": deck("...")}``.
     """
     text = STEP0.read_text().replace("variable        ssf index 0.0", f"variable        ssf index {s_sf!r}")

@@ -5,7 +5,7 @@ Everything else imports from here: the scene builders, the analyses, the demo,
 the calibration drivers, the docs scripts, and the input decks, which read the
 LAMMPS include files written from this module (``inputs/params_calibrated.lmp``,
 ``inputs/params_paper.lmp``; ``python -m pfsph.params --write`` rewrites them and
-``tests/test_params.py`` fails when they are out of date).  A user who
+``tests/toolkit/test_params.py`` fails when they are out of date).  A user who
 recalibrates edits this file and runs that command.
 
 Units: the model's, h = m = 1 (docs/model.md section 1).
@@ -15,7 +15,7 @@ Sources
 * :data:`PAPER`: Kordilla, Tartakovsky & Geyer (2013), sections 2-4, as printed.
 * :data:`CALIBRATED`, :data:`SLAB_SIGMA`, :data:`CALIBRATED_THETA`,
   :data:`S_SF_FOR_PAPER_THETA`: docs/calibration.md, from the rows of
-  ``results/calibration/*.csv`` (``tests/test_params.py`` checks them against the CSVs).
+  ``results/calibration/*.csv`` (``tests/toolkit/test_params.py`` checks them against the CSVs).
 """
 
 from __future__ import annotations

@@ -26,7 +26,7 @@ Why this reads the log line by line (:func:`pfsph.lammps_log.scan_log`): LAMMPS'
 (:func:`pfsph.lammps_log.read_thermo`, i.e. ``lammps.formats.LogFile``) skips every thermo line that holds a
 letter other than e/E -- so a row with ``nan`` or ``inf`` is dropped, not read -- and keeps the
 thermo of a run only when its ``Loop time`` line follows; the two things a failing run leaves behind
-are exactly what it cannot see (``tests/test_stability.py`` checks that).  Here the lines are scanned
+are exactly what it cannot see (``tests/toolkit/test_stability.py`` checks that).  Here the lines are scanned
 once, for messages, thermo rows and the closing lines, and nothing else.
 
 Examples

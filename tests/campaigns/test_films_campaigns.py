@@ -1,7 +1,7 @@
 """The campaigns of sections 5 and 6 and of Fig. 16 (prewetted walls, rough walls, the regime map).
 
 * the dry-run jobs of each target and size match config/config.yaml, counted independently of the
-  workflow; the inclined target `all` is unchanged (tests/test_workflow.py);
+  workflow; the inclined target `all` is unchanged (tests/campaigns/test_workflow.py);
 * bad grids stop with an error naming the bad value (unknown wall or parameter set, a drop that does
   not fit the box, theta0 on the paper's set, unknown or rule-set scene options, ...);
 * the analysis of a prewetted or rough run: the drop volume leaves the film out, the deposit (the mass
@@ -39,7 +39,7 @@ from pfsph.analysis.drop import SurfaceMap
 from pfsph.errors import ParameterError
 from pfsph.params import NUMBER_DENSITY, PAPER_LITERAL, S_SF_FOR_PAPER_THETA, spacing
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SNAKEFILE = ROOT / "workflow" / "Snakefile"
 CONFIG = wf.load_config(ROOT / "config" / "config.yaml")
 #: a film LAMMPS can start: the lattice placement of pfsph.scene.prewet (a film at uniformly random x, y

@@ -29,7 +29,7 @@ import pytest
 
 from pfsph import params
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 TREES = ("python", "calibration", "workflow", "tests")
 HOME = REPO / "python" / "pfsph" / "params.py"
 ORACLE = REPO / "tests" / "reference_model.py"

@@ -33,7 +33,7 @@ from pfsph import workflow as wf
 from pfsph.params import NUMBER_DENSITY, S_SF_FOR_PAPER_THETA
 from pfsph.errors import ParameterError
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SNAKEFILE = ROOT / "workflow" / "Snakefile"
 CONFIG = wf.load_config(ROOT / "config" / "config.yaml")
 #: columns that differ between two runs of the same campaign: the cost, where it ran, and how it got
@@ -391,7 +391,7 @@ def test_slurm_profile_runs_the_smoke_campaign(tmp_path, local_slurm, smoke_loca
 def _run_deck_module():
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location("run_deck", Path(__file__).parents[1] / "workflow" / "scripts"
+    spec = importlib.util.spec_from_file_location("run_deck", Path(__file__).resolve().parents[2] / "workflow" / "scripts"
                                                   / "run_deck.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -437,7 +437,7 @@ def test_cost_of_a_run_counts_its_killed_attempts(tmp_path):
     from scratch that a later attempt overwrote is read from the log the later attempt set aside."""
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location("run_deck", Path(__file__).parents[1] / "workflow" / "scripts"
+    spec = importlib.util.spec_from_file_location("run_deck", Path(__file__).resolve().parents[2] / "workflow" / "scripts"
                                                   / "run_deck.py")
     run_deck = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(run_deck)

@@ -29,7 +29,7 @@ import pytest
 
 from pfsph import workflow as wf
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PFSPH = Path(sys.executable).parent / "pfsph"
 #: seconds within which a SIGTERMed campaign, the front door and every child, must have ended
 DEADLINE_S = 20.0

@@ -23,7 +23,7 @@ from pfsph import params
 from pfsph.convergence import (error_bounds, extrapolate, local_order, pareto_front, recommend, richardson)
 from pfsph.errors import FitError, ParameterError
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.parametrize("p", [1.0, 2.0, 3.5])

@@ -441,7 +441,7 @@ def test_a_run_resumed_with_the_wall_store_follows_the_uninterrupted_one(tmp_pat
     """Restart files every 250 steps: the one of step 250 holds every wall atom, and the run
     resumed from it ends where the uninterrupted run ends (both with the store)."""
     # inviscid: with viscosity a restart is no exact continuation even without the store (the setup
-    # of a run uses full-step velocities, tests/test_restart_adapt.py)
+    # of a run uses full-step velocities, tests/plugin/test_restart_adapt.py)
     log_a, last_a = run_slide(tmp_path, slide_data, "yes", wallstore="yes", restart_every=250, mu=0.0)
     mid = read_restart(tmp_path, "slide.250.restart")
     assert np.array_equal(wall_ids(mid), data_ids(slide_data, 2))

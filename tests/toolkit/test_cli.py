@@ -278,7 +278,7 @@ def test_demo_and_bench_take_their_own_options(capsys, argv, code, text):
 def test_bench_runs_its_deck(tmp_path, capsys):
     out = tmp_path / "bench.json"
     # the models table alone: the default tables add the wall-share table (pfsph.bench_wall, about
-    # 15 min of the paper's drops; tests/test_wall_economy.py tests its driver)
+    # 15 min of the paper's drops; tests/plugin/test_wall_economy.py tests its driver)
     code, text, _ = run(["bench", "--cells", "4", "--steps", "20", "--ranks", "1", "--repeats", "1",
                          "--tables", "models", "--json", str(out)], capsys)
     assert code == 0 and "| mdpd | 1 |" in text and "the wall's share" not in text

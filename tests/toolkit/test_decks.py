@@ -20,7 +20,7 @@ import pytest
 from pfsph.decks import find_deck
 from pfsph.run import run_deck
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 INPUTS = REPO / "inputs"
 MODEL = "pfsph_model.lmp"
 START = "start_or_resume.lmp"

@@ -16,7 +16,7 @@ import pytest
 from pfsph.lammps_log import scan_log_text
 from pfsph.stability import FAILED, INACCURATE, NOT_STATIONARY, STABLE, classify_run
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 HEADER = "   Step          Time            Dt          Atoms        KinEng         v_zc          v_leak    "
 # the echo of the sessile deck's wall choice: one line, quoting a deck's ERROR message (as LAMMPS echoes an if:

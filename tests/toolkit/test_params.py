@@ -17,7 +17,7 @@ import pytest
 from pfsph import eos, params
 from pfsph.errors import ParameterError
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 RESULTS = REPO / "results" / "calibration"
 
 

@@ -34,7 +34,7 @@ import pytest
 
 from pfsph import params
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 INPUTS = REPO / "inputs"
 
 #: calibrated bands of the slab sigma (docs/calibration.md section 3): the calibrated s_ff = 0.078 gives
