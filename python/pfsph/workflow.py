@@ -43,15 +43,41 @@ def fmt(value) -> str:
     return f"{float(value):g}"
 
 
+#: the JSON schema of the campaign configuration, beside the rules (``workflow/schemas/``)
+SCHEMA = Path("workflow") / "schemas" / "config.schema.yaml"
+
+
 def load_config(path) -> dict:
-    """The campaign configuration (``config/config.yaml``)."""
+    """The campaign configuration (``config/config.yaml``), validated against :data:`SCHEMA` of its checkout."""
     import yaml
 
     path = Path(path)
     if not path.is_file():
         raise MissingFileError(f"campaign configuration {str(path)!r} does not exist")
     with open(path, encoding="utf-8") as fh:
-        return yaml.safe_load(fh)
+        config = yaml.safe_load(fh)
+    schema = path.resolve().parent.parent / SCHEMA
+    if schema.is_file():
+        validate_config(config, schema, where=str(path))
+    return config
+
+
+def validate_config(config: dict, schema, where: str = "config/config.yaml") -> None:
+    """A ParameterError naming the first value of ``config`` that the JSON schema ``schema`` refuses
+    (``snakemake.utils.validate``, which the Snakefile runs too)."""
+    import copy
+
+    try:
+        from snakemake.utils import validate
+    except ImportError as exc:
+        raise MissingFileError(f"checking {where} needs Snakemake: pip install '.[campaign]' ({exc})") from None
+    try:
+        validate(copy.deepcopy(config), str(schema), set_default=False)
+    except Exception as exc:  # snakemake's WorkflowError around jsonschema's ValidationError
+        cause = exc.__cause__ or exc.__context__ or exc
+        message = getattr(cause, "message", None) or str(exc).strip().splitlines()[0]
+        at = "/".join(str(p) for p in getattr(cause, "absolute_path", ())) or "(top)"
+        raise ParameterError(f"{where}: {at}: {message} (the schema: {schema})") from None
 
 
 def size_config(config: dict, size: str) -> dict:

@@ -24,7 +24,6 @@ import signal
 import subprocess
 import sys
 import time
-import warnings
 from pathlib import Path
 
 import pytest
@@ -281,22 +280,17 @@ def test_killed_campaign_resumes_without_repeating_runs(tmp_path, smoke_local, s
         proc = snakemake(tmp_path, stdout=out, start_new_session=True)
         deadline = time.time() + 120
         while proc.poll() is None and time.time() < deadline:
-            if all(state()):
-                # not at the very moment Snakemake records a finished run: Snakemake 9.27.1's SIGTERM
-                # handler takes the scheduler's non-reentrant lock and deadlocks if the signal comes while
-                # the scheduler holds it; so the state must still hold a moment later
-                time.sleep(0.3)
-                if all(state()):
-                    break
+            if all(state()):  # at once, whatever Snakemake is doing (pfsph.workflow.make_sigterm_safe)
+                break
             time.sleep(0.05)
         assert proc.poll() is None, "the campaign ended before it could be killed mid-way"
         os.killpg(proc.pid, sig)
         try:
-            proc.wait(timeout=15)
-        except subprocess.TimeoutExpired:  # that deadlock: a scheduler sends SIGKILL after its grace period
-            warnings.warn("Snakemake did not exit within 15 s of SIGTERM (its lock deadlock); SIGKILL sent")
-            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)  # to clean up: the test has failed
             proc.wait(timeout=30)
+            pytest.fail(f"the campaign still ran 20 s after {sig.name}")
     time.sleep(0.5)
     # no job of the killed campaign runs on (their command lines name the campaign's folder)
     survivors = subprocess.run(["pgrep", "-af", str(tmp_path)], capture_output=True, text=True).stdout.splitlines()
@@ -459,3 +453,36 @@ def test_cost_of_a_run_counts_its_killed_attempts(tmp_path):
     assert [(c["attempt"], c["steps_run"]) for c in before] == [(1, 300), (2, 900)]
     assert [c["wall_s"] for c in before] == [pytest.approx(30.0, abs=0.01), pytest.approx(35.0, abs=0.01)]
     assert run_deck.earlier_attempts(tmp_path, 1) == []
+
+
+# ----------------------------------------------------------------------------- the schema of the configuration
+
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+
+
+def test_the_configuration_fits_its_schema():
+    wf.validate_config(CONFIG, SCHEMA)  # load_config validated it already; once more, on its own
+
+
+@pytest.mark.parametrize("where, value, message", [
+    (("sizes", "smoke", "critical", "radius"), ["big"], "sizes/smoke/critical/radius/0: 'big' is not of type 'number'"),
+    (("sizes", "smoke", "sliding", "ranks"), 0, "sizes/smoke/sliding/ranks: 0 is less than the minimum of 1"),
+    (("campaigns", "critical", "deck"), "critical_drop", "campaigns/critical/deck: 'critical_drop' does not match"),
+    (("prewetted", "walls", "paper", "params"), "literal", "prewetted/walls/paper/params: 'literal' is not one of"),
+    (("rough", "sizes", "smoke", "box"), [8], "rough/sizes/smoke/box: [8] is too short"),
+    (("throughput", "speed"), 1.0, "throughput: Additional properties are not allowed ('speed' was unexpected)"),
+])
+def test_the_schema_names_the_bad_value(where, value, message):
+    config = copy.deepcopy(CONFIG)
+    node = config
+    for key in where[:-1]:
+        node = node[key]
+    node[where[-1]] = value
+    with pytest.raises(ParameterError) as err:
+        wf.validate_config(config, SCHEMA)
+    assert message in str(err.value)
+
+
+def test_the_snakefile_validates_the_configuration(tmp_path):
+    res = snakemake(tmp_path, "-n", size="Smoke!")
+    assert res.returncode != 0 and "does not match" in res.stdout + res.stderr, res.stdout[-2000:] + res.stderr[-2000:]
