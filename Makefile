@@ -16,7 +16,7 @@ PIP_INSTALL := $(PY) -m pip install --quiet --disable-pip-version-check
 UV_VERSION := 0.13.8
 UV        := build/uv/bin/uv
 
-.PHONY: all install demo test bench campaign figures clean lock lammps-openmpi test-openmpi test-openmpi-2021
+.PHONY: all install demo test check stress bench campaign figures clean lock lammps-openmpi test-openmpi test-openmpi-2021
 
 all: install
 
@@ -58,6 +58,14 @@ demo: install
 
 test: install
 	$(PY) -m pytest -q --durations=25 tests
+
+# the edit loop: every test not marked slow (docs/testing.md)
+check: install
+	$(PY) -m pytest -q -m "not slow" --durations=10 tests
+
+# SIGTERM at 20 moments of the smoke campaign, each within 0.5 s of a job's end (make test runs 3)
+stress: install
+	PFSPH_SIGTERM_TRIALS=20 $(PY) -m pytest -q -s tests/campaigns/test_campaign_signals.py
 
 bench: install
 	$(VENV)/bin/pfsph bench

@@ -419,6 +419,40 @@ def _cmd_campaign_status(args):
     return 0
 
 
+def _cmd_campaign_list(args):
+    """``pfsph campaign list``: every campaign, the engine that runs it, its sizes and what it is."""
+    import ast
+
+    from . import workflow
+
+    rows = []
+    try:
+        root = _workflow_root()
+    except MissingFileError:
+        root = None
+    if root is not None:
+        config = workflow.load_config(root / "config" / "config.yaml")
+        for name, target in workflow.TARGETS.items():
+            sizes = config["sizes"] if name == "inclined" else config[name]["sizes"]
+            rows.append((name, "snakemake", " ".join(sizes), f"pfsph campaign {name} SIZE (target {target})"))
+        for driver in sorted((root / DRIVER_FOLDER).glob("*.py")):
+            if driver.stem.startswith("_"):
+                continue
+            doc = ast.get_docstring(ast.parse(driver.read_text(encoding="utf-8"))) or ""
+            rows.append((driver.stem.replace("_", "-"), "driver", "",
+                         (doc.strip().splitlines() or [""])[0] + f" (pfsph campaign run {driver.stem.replace('_', '-')})"))
+    if args.json:
+        Path(args.json).write_text(json.dumps([dict(zip(("campaign", "engine", "sizes", "what"), r)) for r in rows],
+                                              indent=2) + "\n", encoding="utf-8")
+    if not rows:
+        print("no campaigns: pfsph campaign list needs a pfsph checkout (workflow/, config/, calibration/)")
+        return 0
+    widths = [max(len(r[i]) for r in rows) for i in range(3)]
+    for r in rows:
+        print(f"{r[0]:<{widths[0]}}  {r[1]:<{widths[1]}}  {r[2]:<{widths[2]}}  {r[3]}".rstrip())
+    return 0
+
+
 def _cmd_campaign_classify(args):
     from .stability import CHECK_WARNING, classify_run
 
@@ -838,6 +872,9 @@ def build_parser():
 
     p = sub.add_parser("campaign", help="campaigns: the drivers and the results tables they fill")
     cs = p.add_subparsers(dest="campaign", metavar="ACTION", required=True)
+    q = cs.add_parser("list", help="every campaign: its engine (Snakemake or a calibration driver), sizes and what it is")
+    q.add_argument("--json", help="also write the list here")
+    q.set_defaults(func=_cmd_campaign_list)
     q = cs.add_parser("status", help="rows, status counts and cost of every results table (CSV) under a folder")
     q.add_argument("results", nargs="?", default="results", metavar="RESULTS_DIR",
                    help="folder of the tables (default results)")

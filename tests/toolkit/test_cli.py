@@ -4,6 +4,7 @@ import argparse
 import inspect
 import json
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -12,6 +13,8 @@ from pfsph.analysis import contact_angle as ca
 from pfsph.analysis import synthetic
 from pfsph.errors import MissingFileError, PfsphError
 from pfsph.options import fill_library_defaults, library_default
+
+REPO = Path(__file__).resolve().parents[2]
 
 
 def run(argv, capsys):
@@ -338,3 +341,14 @@ def test_campaign_run_needs_a_checkout(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     code, _, err = run(["campaign", "run", "sigma"], capsys)
     assert code == 2 and "needs a pfsph checkout" in err
+
+
+def test_campaign_list_names_every_campaign_and_its_engine(capsys, tmp_path):
+    code, out, _ = run(["campaign", "list", "--json", str(tmp_path / "list.json")], capsys)
+    assert code == 0
+    listed = {row["campaign"]: row for row in json.loads((tmp_path / "list.json").read_text())}
+    for name in ("inclined", "prewetted", "rough", "regime"):
+        assert listed[name]["engine"] == "snakemake" and "smoke" in listed[name]["sizes"].split()
+    drivers = {p.stem.replace("_", "-") for p in (REPO / "calibration").glob("*.py") if not p.stem.startswith("_")}
+    assert {n for n, r in listed.items() if r["engine"] == "driver"} == drivers
+    assert "sigma-slab" in out and "snakemake" in out
