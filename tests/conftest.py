@@ -214,41 +214,16 @@ def run_lammps(
 
 
 def parse_thermo(log_text: str) -> list[dict]:
-    """Thermo tables of a LAMMPS log, one dict per ``run``.
+    """Thermo tables of a LAMMPS log, one dict per ``run`` (:func:`pfsph.lammps_log.thermo_blocks`).
 
     Each dict maps a column name as printed in the header (``Step``, ``PotEng``,
-    ``f_dens``, ``v_x`` ...) to a float numpy array.  Only the default
-    one-line-per-step thermo format (``thermo_style one/custom``) is read;
-    use ``thermo_modify format float %.17g`` in decks that compare numbers.
+    ``f_dens``, ``v_x`` ...) to a float numpy array; the last run of a killed log is
+    there too, and messages between rows are skipped.  Use ``thermo_modify format
+    float %.17g`` in decks that compare numbers.
     """
-    tables: list[dict] = []
-    header: list[str] | None = None
-    rows: list[list[float]] = []
+    from pfsph.lammps_log import thermo_blocks
 
-    def close():
-        if header is not None:
-            data = np.array(rows, dtype=float).reshape(-1, len(header))
-            tables.append({h: data[:, k] for k, h in enumerate(header)})
-
-    for line in log_text.splitlines():
-        words = line.split()
-        if header is None:
-            if words and words[0] == "Step":
-                header, rows = words, []
-            continue
-        if line.startswith("Loop time") or len(words) != len(header):
-            close()
-            header = None
-            if words and words[0] == "Step":
-                header, rows = words, []
-            continue
-        try:
-            rows.append([float(w) for w in words])
-        except ValueError:
-            close()
-            header = None
-    close()
-    return tables
+    return [block.as_dict() for block in thermo_blocks(log_text)]
 
 
 # ---------------------------------------------------------------------------
@@ -400,16 +375,6 @@ def write_data(
 #: ``run 0`` of the model set ``-var params`` on the data file ``-var data`` (fluid type 1, wall type 2), fluid-wall
 #: strength ``-var ssf``: ``forces.txt`` holds every atom's id type x y z fx fy fz rho P, sorted by id
 STEP0 = DECKS / "step0.lmp"
-
-
-def step0_deck(s_sf: float, extra: str = "") -> str:
-    """The text of :data:`STEP0` at fluid-wall strength ``s_sf``, ``extra`` before the integrator.
-
-    Only for a test that still formats its deck (tests/plugin/test_wall_economy.py); a test runs
-    ``STEP0`` itself with ``vars={"ssf": s_sf, "setup": deck("...")}``.
-    """
-    text = STEP0.read_text().replace("variable        ssf index 0.0", f"variable        ssf index {s_sf!r}")
-    return text.replace("fix             nve fluid nve", f"{extra}fix             nve fluid nve")
 
 
 # ---------------------------------------------------------------------------
