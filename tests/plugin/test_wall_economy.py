@@ -33,7 +33,9 @@ notice:
   far, and a restart file read without the stored atoms would fail the ID check.
 
 Full-precision positions come from the deck's restart file at the last step (the deck's dump has
-8 digits), written out by a two-line reader deck.
+8 digits), written out by a two-line reader deck (``tests/decks/read_restart.lmp``).  The step-0 runs
+are ``tests/decks/step0.lmp`` with ``wall_economy_step0.lmp``; the input errors break
+``tests/decks/wall_economy_errors.lmp`` one piece at a time through ``-var``.
 """
 
 from __future__ import annotations
@@ -43,10 +45,11 @@ import re
 import numpy as np
 import pytest
 
-from conftest import read_dump, run_lammps, step0_deck
+from conftest import STEP0, deck, model, read_dump, run_lammps
 
 from pfsph import scene
 from pfsph.decks import find_deck, include_path
+from pfsph.params import S_SF_FOR_PAPER_THETA
 
 DECK = find_deck("sliding_drop.lmp")
 TOL_TRAJECTORY = 1e-10
@@ -67,9 +70,7 @@ STORE_RE = re.compile(r"; (\d+) went into the wall store and (\d+) came back \((
                       r"them\), at most (\d+) stored at once", re.M)
 DONE_RE = re.compile(r"^SLIDING DONE at step (\d+) .*x_cm = (\S+) h", re.M)
 
-READ_RESTART = """read_restart ${f}
-write_dump all custom ${out} id type x y z ix iy iz vx vy vz modify format float %.17g sort id
-"""
+READ_RESTART = deck("read_restart.lmp")
 
 
 @pytest.fixture(scope="module")
@@ -94,7 +95,7 @@ def read_restart(folder, name):
     restart = folder / name
     assert restart.is_file(), f"no restart file {name}"
     out = f"{restart.stem}.txt"
-    run_lammps(READ_RESTART, folder, vars={"f": restart.name, "out": out}, name="read.lmp")
+    run_lammps(READ_RESTART, folder, vars={"restart": restart.name, "out": out})
     return read_dump(folder / out)
 
 
@@ -162,13 +163,10 @@ def test_the_drop_moves_lists_are_rebuilt_and_wall_atoms_switch(slide_pair):
 
 # ----------------------------------------------------------------------------- (b) step-0 forces
 
-STEP0 = step0_deck(0.035, extra="""if "${mode} != no" then &
-  "group active union fluid" &
-  "atom_modify first active" &
-  "neigh_modify include active" &
-  "comm_modify group active"
-if "${mode} == yes" then "fix act wall pfsph/wall/active fluid"
-""")
+#: the fluid-wall strength of the step-0 runs: the calibrated s_sf for the paper's 80 degrees
+S_SF = S_SF_FOR_PAPER_THETA[80.0]
+#: tests/decks/step0.lmp's setup: -var mode yes (the economy), cut (its three commands alone), no
+STEP0_SETUP = deck("wall_economy_step0.lmp")
 
 
 @pytest.fixture(scope="module")
@@ -203,7 +201,8 @@ def wall_near_fluid(frame, box, h=1.0):
 
 
 def step0(folder, data, params, mode, nprocs=1):
-    run_lammps(STEP0, folder, nprocs=nprocs, vars={"data": data, "params": include_path(params), "mode": mode})
+    run_lammps(STEP0, folder, nprocs=nprocs,
+               vars={"ssf": S_SF, "setup": STEP0_SETUP, "mode": mode, "data": data, **model(params)})
     return read_dump(folder / "forces.txt")
 
 
@@ -263,65 +262,36 @@ def test_step0_two_ranks_summed_wall(tmp_path, step0_data):
 
 # ----------------------------------------------------------------------------- (d) errors
 
-ERRDECK = """include ${params}
-units lj
-atom_style atomic
-boundary p p m
-read_data ${data}
-comm_modify vel yes
-group fluid type 1
-group wall type 2
-group other type 2
-%(pair)s
-%(first)s
-%(dens)s
-%(setup)s
-%(fix)s
-%(nve)s
-run 0
-"""
+ERRDECK = deck("wall_economy_errors.lmp")
 
-GOOD = {
-    "pair": "pair_style pfsph 1.0\npair_coeff * * 0.05 0.1",
-    "first": "",
-    "dens": "fix dens all pfsph/density eos vdw ${kT} ${avdw} ${bvdw} scale ${scale} constant wall ${rhowall}",
-    "setup": "group active union fluid\natom_modify first active\nneigh_modify include active\n"
-             "comm_modify group active",
-    "fix": "fix act wall pfsph/wall/active fluid",
-    "nve": "fix nve fluid nve",
-}
-
+# deck variables -> the message of the first ERROR line (every default gives the working deck)
 ERRORS = [
-    ({"fix": "fix act wall pfsph/wall/active"}, "expected 'fix ID WALLGROUP pfsph/wall/active FLUIDGROUP"),
-    ({"fix": "fix act wall pfsph/wall/active drop"}, "fluid group 'drop' does not exist"),
-    ({"fix": "fix act wall pfsph/wall/active wall"}, "the fluid group 'wall' is the wall group"),
-    ({"fix": "fix act all pfsph/wall/active fluid"}, "the wall group cannot be 'all'"),
-    ({"fix": "fix act wall pfsph/wall/active fluid margin -1"}, "margin must be a finite number >= 0, not -1"),
-    ({"fix": "fix act wall pfsph/wall/active fluid margin"}, "keyword margin needs a value"),
-    ({"fix": "fix act wall pfsph/wall/active fluid sort -5"}, "sort must be >= 0 steps (0: no sorting), not -5"),
-    ({"fix": "fix act wall pfsph/wall/active fluid sort"}, "keyword sort needs a value"),
-    ({"fix": "fix act wall pfsph/wall/active fluid skin 0.1"}, "Unknown fix pfsph/wall/active keyword 'skin'"),
-    ({"fix": "fix act wall pfsph/wall/active fluid\nfix act2 wall pfsph/wall/active fluid"},
-     "Only one fix pfsph/wall/active"),
+    ({"fix": "wall pfsph/wall/active"}, "expected 'fix ID WALLGROUP pfsph/wall/active FLUIDGROUP"),
+    ({"fix": "wall pfsph/wall/active drop"}, "fluid group 'drop' does not exist"),
+    ({"fix": "wall pfsph/wall/active wall"}, "the fluid group 'wall' is the wall group"),
+    ({"fix": "all pfsph/wall/active fluid"}, "the wall group cannot be 'all'"),
+    ({"fix": "wall pfsph/wall/active fluid margin -1"}, "margin must be a finite number >= 0, not -1"),
+    ({"fix": "wall pfsph/wall/active fluid margin"}, "keyword margin needs a value"),
+    ({"fix": "wall pfsph/wall/active fluid sort -5"}, "sort must be >= 0 steps (0: no sorting), not -5"),
+    ({"fix": "wall pfsph/wall/active fluid sort"}, "keyword sort needs a value"),
+    ({"fix": "wall pfsph/wall/active fluid skin 0.1"}, "Unknown fix pfsph/wall/active keyword 'skin'"),
+    ({"fix2": "yes"}, "Only one fix pfsph/wall/active"),
     # the fix before the others, so that its init() speaks first
-    ({"pair": "pair_style zero 1.0\npair_coeff * *", "first": "fix act wall pfsph/wall/active fluid", "fix": ""},
-     "Fix pfsph/wall/active requires pair_style pfsph"),
-    ({"setup": ""}, "needs 'atom_modify first GROUP'"),
-    ({"setup": "atom_modify first fluid\nneigh_modify include fluid\ncomm_modify group fluid"},
-     "the atom_modify first group 'fluid' must be a group of its own"),
-    ({"setup": "group active union fluid\natom_modify first active\ncomm_modify group active"},
-     "needs 'neigh_modify include active'"),
-    ({"setup": "group active union fluid\natom_modify first active\nneigh_modify include active"},
-     "needs 'comm_modify group active'"),
-    ({"setup": "group active id 1\natom_modify first active\nneigh_modify include active\n"
-               "comm_modify group active"}, "atoms outside the wall group wall are not in the atom_modify first group"),
-    ({"fix": "fix act other pfsph/wall/active wall"}, "are in both the wall group other and the fluid group wall"),
-    ({"nve": "fix nve all nve"}, "fix nve (nve) moves"),
+    ({"pair": "zero", "fixat": "before"}, "Fix pfsph/wall/active requires pair_style pfsph"),
+    ({"economy": "no"}, "needs 'atom_modify first GROUP'"),
+    ({"first": "fluid"}, "the atom_modify first group 'fluid' must be a group of its own"),
+    ({"include": "no"}, "needs 'neigh_modify include active'"),
+    ({"commgroup": "no"}, "needs 'comm_modify group active'"),
+    ({"active": "id 1"}, "atoms outside the wall group wall are not in the atom_modify first group"),
+    ({"fix": "other pfsph/wall/active wall"}, "are in both the wall group other and the fluid group wall"),
+    ({"nve": "all"}, "fix nve (nve) moves"),
 ]
 
 
-def error_deck(**change):
-    return ERRDECK % {**GOOD, **change}
+def run_error_deck(tmp_path, data, nprocs=1, check=True, **change):
+    """The error deck with the deck variables ``change`` on ``data`` (calibrated set)."""
+    return run_lammps(ERRDECK, tmp_path, nprocs=nprocs, vars={"data": data, **model("calibrated"), **change},
+                      check=check)
 
 
 @pytest.fixture(scope="module")
@@ -333,14 +303,13 @@ def error_data(tmp_path_factory):
 
 def test_the_good_error_deck_runs(tmp_path, error_data):
     """The deck the error cases break runs as it is (each error below comes from one change)."""
-    run = run_lammps(error_deck(), tmp_path, vars={"data": error_data, "params": include_path("calibrated")})
+    run = run_error_deck(tmp_path, error_data)
     assert SETUP_RE.search(run.log)
 
 
 def assert_first_error(tmp_path, error_data, change, message):
     """The error deck with ``change`` fails, and its first ERROR line holds ``message``."""
-    run = run_lammps(error_deck(**change), tmp_path, vars={"data": error_data, "params": include_path("calibrated")},
-                     check=False)
+    run = run_error_deck(tmp_path, error_data, check=False, **change)
     assert run.returncode != 0
     errors = [ln for ln in run.output.splitlines() if ln.startswith("ERROR")]
     assert errors and message in errors[0], errors[:1]
@@ -352,8 +321,7 @@ def test_errors(tmp_path, error_data, change, message):
 
 
 def test_triclinic_box_is_refused(tmp_path, error_data):
-    deck = error_deck(setup=GOOD["setup"] + "\nchange_box all triclinic")
-    run = run_lammps(deck, tmp_path, vars={"data": error_data, "params": include_path("calibrated")}, check=False)
+    run = run_error_deck(tmp_path, error_data, check=False, triclinic="yes")
     assert run.returncode != 0 and "requires an orthogonal simulation box" in run.output
 
 
@@ -460,22 +428,17 @@ def test_a_run_resumed_with_the_wall_store_follows_the_uninterrupted_one(tmp_pat
     assert int(STORE_RE.search(resumed.log).group(1)) > 0
 
 
-STORE_DECK = ERRDECK.replace("run 0\n", """thermo_style custom step atoms f_act[7]
-thermo 5
-run 20
-write_data after.data
-""")
+#: the error deck run for 20 steps with thermo every 5 (step, atoms, stored atoms), then write_data after.data
+STORE_RUN = {"steps": 20, "thermo": "yes", "write": "yes"}
 
 
 def test_write_data_after_a_run_with_the_wall_store_holds_every_atom(tmp_path, slide_data):
-    deck = STORE_DECK % {**GOOD, "fix": "fix act wall pfsph/wall/active fluid store yes keep other"}
-    run = run_lammps(deck, tmp_path, vars={"data": slide_data, "params": include_path("calibrated")})
+    run = run_error_deck(tmp_path, slide_data, **STORE_RUN, fix="wall pfsph/wall/active fluid store yes keep other")
     rows = [ln.split() for ln in run.log.splitlines() if re.match(r"^\s+(5|10|15)\s+\d+\s+\d+\s*$", ln)]
     total = len(data_ids(slide_data, 1)) + len(data_ids(slide_data, 2))
     # keep other (= the whole wall): nothing is stored
     assert rows and all(int(r[1]) == total and int(r[2]) == 0 for r in rows)
-    deck = STORE_DECK % {**GOOD, "fix": "fix act wall pfsph/wall/active fluid store yes"}
-    run = run_lammps(deck, tmp_path, vars={"data": slide_data, "params": include_path("calibrated")})
+    run = run_error_deck(tmp_path, slide_data, **STORE_RUN, fix="wall pfsph/wall/active fluid store yes")
     rows = [ln.split() for ln in run.log.splitlines() if re.match(r"^\s+(5|10|15)\s+\d+\s+\d+\s*$", ln)]
     assert rows and all(int(r[1]) + int(r[2]) == total and int(r[2]) > 0 for r in rows)
     after = tmp_path / "after.data"
@@ -490,10 +453,9 @@ def test_stored_atoms_come_back_after_the_sub_domains_moved(tmp_path, slide_data
     # the weight makes the atoms at x < 6 h heavy: at the setup, with the whole wall held, the cut
     # goes to low x; once the wall there is stored it goes back towards 12 h, and the stored atoms
     # between the two cuts then belong to the other rank
-    fix = ("fix act wall pfsph/wall/active fluid store yes\nvariable w atom 1+20*(x<6)\n"
-           "fix bal all balance 5 1.05 shift x 20 1.0 weight var w out cuts.txt")
-    deck = STORE_DECK.replace("thermo 5", "thermo_modify lost error\nthermo 5") % {**GOOD, "fix": fix}
-    run = run_lammps(deck, tmp_path, nprocs=2, vars={"data": slide_data, "params": include_path("calibrated")})
+    # (-var balance yes: variable w atom 1+20*(x<6), fix balance ... weight var w out cuts.txt)
+    run = run_error_deck(tmp_path, slide_data, nprocs=2, **STORE_RUN, fix="wall pfsph/wall/active fluid store yes",
+                         balance="yes")
     assert re.search(r"2 by 1 by 1 MPI processor grid", run.log)
     # the x of node 2 (the cut) in every frame of fix balance's mesh file
     lines = (tmp_path / "cuts.txt").read_text().splitlines()
@@ -505,19 +467,18 @@ def test_stored_atoms_come_back_after_the_sub_domains_moved(tmp_path, slide_data
 
 
 def test_the_wall_store_needs_the_setup_of_each_run(tmp_path, slide_data):
-    deck = ERRDECK.replace("run 0\n", "run 5\nrun 5 pre no\n") % {
-        **GOOD, "fix": "fix act wall pfsph/wall/active fluid store yes"}
-    run = run_lammps(deck, tmp_path, vars={"data": slide_data, "params": include_path("calibrated")}, check=False)
+    run = run_error_deck(tmp_path, slide_data, check=False, steps=5, again="yes",
+                         fix="wall pfsph/wall/active fluid store yes")
     assert run.returncode != 0 and "'run ... pre no' is not possible" in run.output
 
 
 STORE_ERRORS = [
-    ({"fix": "fix act wall pfsph/wall/active fluid store maybe"}, "store must be yes or no, not 'maybe'"),
-    ({"fix": "fix act wall pfsph/wall/active fluid store"}, "keyword store needs a value"),
-    ({"fix": "fix act wall pfsph/wall/active fluid store yes keep nowhere"}, "keep group 'nowhere' does not exist"),
-    ({"fix": "fix act wall pfsph/wall/active fluid store yes keep"}, "keyword keep needs a group"),
-    ({"fix": "fix act wall pfsph/wall/active fluid keep other"}, "keep other needs store yes"),
-    ({"fix": "fix act wall pfsph/wall/active fluid store yes", "nve": "fix nve fluid nve\nfix def all deform 1 x scale 1.01"},
+    ({"fix": "wall pfsph/wall/active fluid store maybe"}, "store must be yes or no, not 'maybe'"),
+    ({"fix": "wall pfsph/wall/active fluid store"}, "keyword store needs a value"),
+    ({"fix": "wall pfsph/wall/active fluid store yes keep nowhere"}, "keep group 'nowhere' does not exist"),
+    ({"fix": "wall pfsph/wall/active fluid store yes keep"}, "keyword keep needs a group"),
+    ({"fix": "wall pfsph/wall/active fluid keep other"}, "keep other needs store yes"),
+    ({"fix": "wall pfsph/wall/active fluid store yes", "deform": "yes"},
      "store yes needs a box that no fix deform changes"),
 ]
 
