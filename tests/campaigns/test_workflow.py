@@ -382,21 +382,12 @@ def test_slurm_profile_runs_the_smoke_campaign(tmp_path, local_slurm, smoke_loca
                     read_table(tmp_path / CONFIG["results"] / f"{campaign}_smoke.csv"), 1e-9)
 
 
-def _run_deck_module():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("run_deck", Path(__file__).resolve().parents[2] / "workflow" / "scripts"
-                                                  / "run_deck.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_a_rerun_with_another_setup_does_not_resume_the_old_restart_files(tmp_path):
-    """run_deck.setup_id changes with the deck, a -var or the data file's content; retire_stale moves what
+    """pfsph.run.setup_id changes with the deck, a -var or the data file's content; retire_stale moves what
     the attempts of another setup left into stale.<k>/ (nothing is deleted) and leaves a folder of the same
     setup, or of attempts recorded before setups were, alone."""
-    rd = _run_deck_module()
+    from pfsph import run as rd
+
     deck, data = tmp_path / "deck.lmp", tmp_path / "scene.data"
     deck.write_text("run 100\n")
     data.write_text("1 atoms\n")
@@ -418,7 +409,7 @@ def test_a_rerun_with_another_setup_does_not_resume_the_old_restart_files(tmp_pa
     assert stale == run / "stale.1"
     assert sorted(p.name for p in run.iterdir()) == ["run.log", "stale.1"]
     assert (stale / "sliding.4000.restart").read_text() == "sliding.4000.restart"
-    assert rd.restarts(run, "sliding.*.restart") == []
+    assert rd.restart_files(run, "sliding.*.restart") == []
     assert rd.retire_stale(run, "bbbb") is None  # no attempts left in the folder
     (run / "attempts.jsonl").write_text(json.dumps({"attempt": 1, "log": "log.lammps"}) + "\n")
     assert rd.retire_stale(run, "cccc") is None  # recorded before setups were: resumed as before
@@ -427,14 +418,9 @@ def test_a_rerun_with_another_setup_does_not_resume_the_old_restart_files(tmp_pa
 
 
 def test_cost_of_a_run_counts_its_killed_attempts(tmp_path):
-    """run_deck.earlier_attempts: a killed attempt's time (its start to its log's last line) and steps; one
+    """pfsph.run.earlier_attempts: a killed attempt's time (its start to its log's last line) and steps; one
     from scratch that a later attempt overwrote is read from the log the later attempt set aside."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("run_deck", Path(__file__).resolve().parents[2] / "workflow" / "scripts"
-                                                  / "run_deck.py")
-    run_deck = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(run_deck)
+    from pfsph import run as run_deck
 
     def thermo(first, last):
         rows = "\n".join(f"{s:8d}   {s * 0.05:.3f}" for s in range(first, last + 1, 100))
