@@ -34,6 +34,9 @@ import pytest
 
 from pfsph import params
 
+#: calibration runs at the size of the calibration table: minutes on 2 cores
+pytestmark = pytest.mark.slow
+
 REPO = Path(__file__).resolve().parents[2]
 INPUTS = REPO / "inputs"
 

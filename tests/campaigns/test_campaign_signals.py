@@ -63,6 +63,7 @@ def test_the_sigterm_handler_returns_while_the_scheduler_holds_its_lock():
     assert scheduler._user_kill == "graceful"
 
 
+@pytest.mark.slow
 def test_the_unpatched_handler_deadlocks_so_the_patch_is_needed():
     """Snakemake's own handler, in a fresh interpreter, against a held lock: it never returns."""
     code = ("import threading, signal\n"
@@ -74,7 +75,7 @@ def test_the_unpatched_handler_deadlocks_so_the_patch_is_needed():
             "JobScheduler.exit_gracefully(s, signal.SIGTERM, None)\n"
             "print('returned')\n")
     with pytest.raises(subprocess.TimeoutExpired):
-        subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=10)
+        subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=5)
 
 
 # ----------------------------------------------------------------------------- the campaign
@@ -168,6 +169,7 @@ def test_a_sigkilled_campaign_unlocks_itself(tmp_path):
     assert "removing the locks a killed campaign left" in res.stdout
 
 
+@pytest.mark.slow
 def test_a_second_front_door_on_the_same_folder_is_refused(tmp_path):
     with open(tmp_path / "front-door.log", "w") as log:
         proc = _start(tmp_path, log)

@@ -93,6 +93,7 @@ def count_runs(campaign, size):
 # ----------------------------------------------------------------------------- grids
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("size", ["smoke", "laptop", "paper"])
 @pytest.mark.parametrize("target", ["prewetted", "rough"])
 def test_dry_run_has_the_grid(tmp_path, target, size):
@@ -109,6 +110,7 @@ def test_dry_run_has_the_grid(tmp_path, target, size):
         assert runs == 5 * 81 * 3
 
 
+@pytest.mark.slow
 def test_regime_dry_run_needs_the_campaigns_tables(tmp_path):
     res = snakemake(tmp_path, "regime", "--dry-run", "--quiet", "rules")
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
@@ -446,6 +448,7 @@ def check_rows(table, runs):
         assert row["deposit_fraction"] != "" and row["volume"] != ""
 
 
+@pytest.mark.slow
 def test_rough_smoke_campaign_runs(rough_smoke):
     runs = wf.wall_grid(CONFIG, "rough", "smoke")
     table = read_table(rough_smoke / "results" / "rough" / "sliding_rough_smoke.csv")
@@ -462,6 +465,7 @@ def test_rough_smoke_campaign_runs(rough_smoke):
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
 
 
+@pytest.mark.slow
 def test_killed_rough_campaign_resumes_without_repeating_runs(tmp_path, rough_smoke):
     """SIGKILL to the whole campaign (one core: one run at a time) once Snakemake has recorded a finished run;
     started again, it runs the others and not that one, and the table is the uninterrupted campaign's."""
@@ -501,6 +505,7 @@ def test_killed_rough_campaign_resumes_without_repeating_runs(tmp_path, rough_sm
 @pytest.mark.skipif(not RUNNABLE_FILM, reason="pfsph.scene.prewet places its film at uniformly random x, y, "
                                               "which LAMMPS refuses at step 0 (summed density beyond the EOS "
                                               "singularity): the prewetted runs need its lattice placement")
+@pytest.mark.slow
 def test_prewetted_and_regime_smoke_campaigns_run(tmp_path):
     res = snakemake(tmp_path, "prewetted", "regime")  # regime also needs the inclined sliding table
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]

@@ -92,6 +92,7 @@ def test_point_classifier_applies_the_stated_tolerances():
     assert d.detected_by(log, []) == ("", "")
 
 
+@pytest.mark.slow
 def test_smoke_runs_one_stable_and_one_failed_point(tmp_path):
     """f = 1 with the acoustic limit is stable; f = 8 without it fails at once, stopped at run time."""
     d = _driver()
@@ -112,6 +113,7 @@ def test_smoke_runs_one_stable_and_one_failed_point(tmp_path):
     assert all(r["theta_tol"] == "10" and r["leak_tol"] == "0" and float(r["core_s"]) > 0 for r in rows)
 
 
+@pytest.mark.slow
 def test_silent_failures_of_the_map_are_warned_at_smoke_size(tmp_path):
     """Two of the map's silent failures now print a WARNING and are classified inaccurate by it: the vdW scale
     at 0.8 S lifts the drop off the wall (measured 0.82 h; in contact 0.1-0.2 h), and cohesion each with the

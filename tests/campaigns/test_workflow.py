@@ -131,6 +131,7 @@ def same_tables(a, b, tolerance):
 # ----------------------------------------------------------------------------- grid
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("size", ["smoke", "laptop", "paper", "resolution"])
 def test_dry_run_has_the_grid(tmp_path, size):
     res = snakemake(tmp_path, "--dry-run", "--quiet", "rules", size=size)
@@ -143,6 +144,7 @@ def test_dry_run_has_the_grid(tmp_path, size):
         assert stats["run_sliding"] == 81 * 3 * 3
 
 
+@pytest.mark.slow
 def test_unknown_size_is_an_error(tmp_path):
     res = snakemake(tmp_path, "--dry-run", size="huge")
     assert res.returncode != 0
@@ -206,6 +208,7 @@ def test_bad_scale_with_radius_is_an_error(spec, message):
         wf.run_vars(c, 3.0)
 
 
+@pytest.mark.slow
 def test_dry_run_passes_the_scaled_variables(tmp_path):
     res = snakemake(tmp_path, "--dry-run", "--printshellcmds", size="resolution")
     assert res.returncode == 0, res.stdout + res.stderr
@@ -252,6 +255,7 @@ def check_smoke_results(workdir):
     assert (results / "figures" / "throughput_smoke.png").stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_smoke_campaign_runs_locally(smoke_local):
     workdir, seconds = smoke_local
     check_smoke_results(workdir)
@@ -262,6 +266,7 @@ def test_smoke_campaign_runs_locally(smoke_local):
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL], ids=["SIGTERM", "SIGKILL"])
 def test_killed_campaign_resumes_without_repeating_runs(tmp_path, smoke_local, sig):
     """The whole campaign is killed (its process group: Snakemake, the job scripts, LAMMPS) once one run
@@ -368,6 +373,7 @@ def local_slurm():
         subprocess.run([script, "stop"], capture_output=True, timeout=60, check=False)
 
 
+@pytest.mark.slow
 def test_slurm_profile_runs_the_smoke_campaign(tmp_path, local_slurm, smoke_local):
     res = snakemake(tmp_path, "--slurm-init-seconds-before-status-checks", "1",
                     "--seconds-between-status-checks", "2", profile="slurm", timeout=240)
@@ -469,6 +475,7 @@ def test_the_schema_names_the_bad_value(where, value, message):
     assert message in str(err.value)
 
 
+@pytest.mark.slow
 def test_the_snakefile_validates_the_configuration(tmp_path):
     res = snakemake(tmp_path, "-n", size="Smoke!")
     assert res.returncode != 0 and "does not match" in res.stdout + res.stderr, res.stdout[-2000:] + res.stderr[-2000:]

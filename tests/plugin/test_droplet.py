@@ -14,6 +14,7 @@ test machine, so the test runs serially.  Rg goes 2.325 -> 2.28..2.31
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from conftest import deck, model, read_dump_frames, run_lammps
 
@@ -23,6 +24,7 @@ NSTEPS = 2000
 DROP = {"box": 10, "radius": RADIUS, "mu": 0.5, "steps": NSTEPS, "setup": deck("droplet.lmp")}
 
 
+@pytest.mark.slow
 def test_free_droplet_holds_together(tmp_path):
     run = run_lammps(deck("drop.lmp"), tmp_path, vars={**model("paper"), **DROP}, timeout=300)
     t = run.thermo()

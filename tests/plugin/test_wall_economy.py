@@ -124,6 +124,7 @@ def slide_pair(request, slide_data, tmp_path_factory):
     return request.param, yes, no, store
 
 
+@pytest.mark.slow
 def test_trajectories_agree_with_and_without_the_economy(slide_pair):
     params, (log_yes, last_yes), (log_no, last_no), _ = slide_pair
     pos, vel = compare_fluid(last_yes, last_no)
@@ -136,6 +137,7 @@ def test_trajectories_agree_with_and_without_the_economy(slide_pair):
     assert STORE_RE.search(log_yes).groups() == ("0", "0", "0", "0")  # wallstore = no: nothing stored
 
 
+@pytest.mark.slow
 def test_the_drop_moves_lists_are_rebuilt_and_wall_atoms_switch(slide_pair):
     params, (log_yes, last_yes), _, _ = slide_pair
     setup = SETUP_RE.search(log_yes)
@@ -369,6 +371,7 @@ def trim_wall(data, out, radius):
     return out
 
 
+@pytest.mark.slow
 def test_trajectories_agree_with_the_wall_store(slide_pair, slide_data, tmp_path):
     params, _, (log_no, last_no), (log_st, last_st) = slide_pair
     pos, vel = compare_fluid(last_st, last_no)
@@ -395,6 +398,7 @@ def test_trajectories_agree_with_the_wall_store(slide_pair, slide_data, tmp_path
     assert pos > 1e-6, pos
 
 
+@pytest.mark.slow
 def test_two_ranks_with_the_wall_store_equal_one(slide_pair, slide_data, tmp_path):
     params, _, _, (log1, one) = slide_pair
     log2, two = run_slide(tmp_path / "two", slide_data, "yes", params, nprocs=2, wallstore="yes")

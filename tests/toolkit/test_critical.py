@@ -194,6 +194,7 @@ def smoke(tmp_path_factory):
     return work, run
 
 
+@pytest.mark.slow
 def test_smoke_run_reaches_both_onsets(smoke):
     work, run = smoke
     deck = read_onsets(work / "smoke.onsets")
@@ -218,6 +219,7 @@ def test_smoke_run_reaches_both_onsets(smoke):
     assert crit["ratio_eq28"] == pytest.approx(0.01 * crit["bo_prime"] ** 2 - 0.155 * crit["bo_prime"] + 0.97)
 
 
+@pytest.mark.slow
 def test_cli_gives_finite_theta_max_above_theta_min(smoke, tmp_path):
     work, _ = smoke
     out = tmp_path / "critical.json"
@@ -246,6 +248,7 @@ def _tilt_restart(work, before_step):
     return best
 
 
+@pytest.mark.slow
 def test_resumed_run_finds_the_same_onsets(smoke, tmp_path):
     work, _ = smoke
     whole = read_onsets(work / "smoke.onsets")
@@ -311,6 +314,7 @@ def test_a_missing_restart_file_is_an_error(tmp_path):
         run_deck(find_deck("critical_drop.lmp"), tmp_path, variables={"restart": "nothere.restart"}, timeout=60)
 
 
+@pytest.mark.slow
 def test_restart_without_its_state_file_is_an_error(smoke, tmp_path):
     work, _ = smoke
     state = sorted(work.glob("smoke.*.state"), key=lambda p: int(p.name.split(".")[1]))[0]

@@ -234,6 +234,7 @@ def smoke_runs(tmp_path_factory):
     return work, runs
 
 
+@pytest.mark.slow
 def test_smoke_drop_accelerates_reaches_a_plateau_and_runs_downhill(smoke_runs):
     _, runs = smoke_runs
     run = runs[90]
@@ -250,6 +251,7 @@ def test_smoke_drop_accelerates_reaches_a_plateau_and_runs_downhill(smoke_runs):
     assert s["v_mm_s"] > 0 and s["time_source"] == "log"
 
 
+@pytest.mark.slow
 def test_smoke_ca_rises_with_bo_sin_alpha(smoke_runs):
     _, runs = smoke_runs
     rows = [runs[a].results.summary for a in ANGLES]
@@ -261,6 +263,7 @@ def test_smoke_ca_rises_with_bo_sin_alpha(smoke_runs):
                zip(ca, ca[1:], [row["ca_err"] for row in rows], [row["ca_err"] for row in rows[1:]]))
 
 
+@pytest.mark.slow
 def test_smoke_run_killed_and_resumed_keeps_its_velocity(smoke_runs, tmp_path):
     """A run killed between restarts resumes from its last one: the joined dumps and logs give the velocity
     of the uninterrupted run within noise (serial runs here continue all but bit for bit, v equal to 1e-9;
@@ -289,6 +292,7 @@ def test_smoke_run_killed_and_resumed_keeps_its_velocity(smoke_runs, tmp_path):
     assert abs(s["v"] - whole["v"]) < 3 * np.hypot(s["v_err"], whole["v_err"]) + 0.02 * whole["v"]
 
 
+@pytest.mark.slow
 def test_cli_gives_the_api_numbers(smoke_runs, tmp_path):
     work, runs = smoke_runs
     out = tmp_path / "s.json"

@@ -462,6 +462,7 @@ def slide_velocity(folder, wall, extra=()):
     return float(np.mean(slide["v_vxc"][len(slide["v_vxc"]) // 2:]))
 
 
+@pytest.mark.slow
 def test_a_drop_on_a_rough_wall_moves_slower_than_on_the_smooth_wall(tmp_path):
     """The same drop, numerics and gravity on the flat wall and on the rough campaign's wall (zeta 0.5, rms
     0.5 h, seed 6): on the flat wall it slides downhill (measured 0.04-0.05 h per time unit), on the rough
