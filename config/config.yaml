@@ -9,8 +9,8 @@
 # <runs>/<size>/<campaign>/<key>/ and its tables in <results>/<campaign>_<size>.csv.
 
 size: smoke                      # the grid to run: smoke | laptop | paper | resolution (--config size=...)
-runs: runs/inclined              # run folders (scenes, dumps, logs, restart files): not committed
-results: results/inclined        # CSV tables and figures: committed
+runs: runs                       # run folders (scenes, dumps, logs, restart files), runs/<campaign>/<size>/: not committed
+results: results                 # CSV tables and figures, results/<campaign>/: committed
 
 # Cost model of `pfsph campaign estimate`: one step of N_f fluid and N_w wall particles costs
 # N_f / fluid + N_w / wall core-seconds.  Measured here (2026-12-15, wheel LAMMPS, 1 rank, the 2-core
@@ -389,8 +389,8 @@ regime:                          # Fig. 16: Re_max against s_sf, dry and prewett
     smoke: &regime_sources
       film_threshold: 0.02
       sources:                   # the tables the map is drawn from ({size}: this size); surface: dry or
-        - {table: "results/inclined/sliding_{size}.csv", surface: dry}                  # the prewet column
-        - {table: "results/prewetted/sliding_prewetted_{size}.csv"}
-        - {table: "results/rough/sliding_rough_{size}.csv", walls: [smooth], optional: true}
+        - {table: "inclined/sliding_{size}.csv", surface: dry}                  # the prewet column
+        - {table: "prewetted/sliding_prewetted_{size}.csv"}
+        - {table: "rough/sliding_rough_{size}.csv", walls: [smooth], optional: true}
     laptop: *regime_sources
     paper: *regime_sources

@@ -523,14 +523,15 @@ def _cmd_campaign_estimate(args):
             if est["size"] in (config.get(name) or {}).get("sizes", {}):
                 est["campaigns"][name] = workflow.wall_estimate(config, name, est["size"])
                 est["core_hours"] += est["campaigns"][name]["core_hours"]
-    measured = workflow.measured_throughput(sorted((root / config["results"]).glob("*.csv")))
+    inclined = Path(config["results"]) / "inclined"
+    measured = workflow.measured_throughput(sorted((root / inclined).glob("*.csv")))
     tp = config["throughput"]
     print(f"cost model: a step costs N_fluid / {float(tp['fluid']):.3g} + N_wall / {float(tp['wall']):.3g} "
           f"core-seconds ({tp.get('source', 'config/config.yaml')})"
           + (f"; a summed wall N_wall / {float(tp['wall_summed']):.3g}" if "wall_summed" in tp else ""))
     if measured:
         print(f"finished runs: {measured['median'] / 1e3:.0f} k fluid particle-steps/s per core, median of "
-              f"{measured['runs']} runs in {config['results']}/*.csv (range {measured['min'] / 1e3:.0f}-"
+              f"{measured['runs']} runs in {inclined}/*.csv (range {measured['min'] / 1e3:.0f}-"
               f"{measured['max'] / 1e3:.0f} k)")
     for est in estimates:
         size = est["size"]

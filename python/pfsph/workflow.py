@@ -612,7 +612,9 @@ def regime_sources(config: dict, size: str) -> list:
     for n, src in enumerate(sources):
         if not isinstance(src, dict) or "table" not in src:
             raise ParameterError(f"regime/{size} source {n + 1}: needs a table (a results CSV, {{size}} for the size)")
-        out.append({**src, "table": str(src["table"]).format(size=size), "optional": bool(src.get("optional", False))})
+        # a table of the results folder (config "results"), as every rule writes it: <results>/<campaign>/...
+        table = str(Path(str(config.get("results", "results"))) / str(src["table"]).format(size=size))
+        out.append({**src, "table": table, "optional": bool(src.get("optional", False))})
     return out
 
 

@@ -147,7 +147,7 @@ def test_sigterm_at_a_job_s_end_stops_the_campaign_cleanly_in_every_trial(tmp_pa
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     config = wf.load_config(ROOT / "config" / "config.yaml")
     for campaign in wf.CAMPAIGNS:
-        assert (workdir / config["results"] / f"{campaign}_smoke.csv").is_file()
+        assert (workdir / config["results"] / "inclined" / f"{campaign}_smoke.csv").is_file()
 
 
 @pytest.mark.slow

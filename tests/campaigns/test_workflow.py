@@ -35,6 +35,9 @@ from pfsph.errors import ParameterError
 ROOT = Path(__file__).resolve().parents[2]
 SNAKEFILE = ROOT / "workflow" / "Snakefile"
 CONFIG = wf.load_config(ROOT / "config" / "config.yaml")
+#: the folders of the section-4 campaigns, <runs>/inclined and <results>/inclined (one convention for all)
+RUNS = Path(CONFIG["runs"]) / "inclined"
+RESULTS = Path(CONFIG["results"]) / "inclined"
 #: columns that differ between two runs of the same campaign: the cost, where it ran, and how it got
 #: there (a resumed run has two dumps and two logs, joined by the analysis)
 COST_COLUMNS = {"wall_s", "lammps_wall_s", "core_hours", "particle_steps_per_core_s", "host", "slurm_job_id",
@@ -83,7 +86,7 @@ def read_table(path):
 
 
 def run_records(workdir, size="smoke"):
-    return sorted((Path(workdir) / CONFIG["runs"] / size).glob("*/*/run.json"))
+    return sorted((Path(workdir) / RUNS / size).glob("*/*/run.json"))
 
 
 def metadata(workdir, output):
@@ -244,7 +247,7 @@ def smoke_local(tmp_path_factory):
 
 
 def check_smoke_results(workdir):
-    results = Path(workdir) / CONFIG["results"]
+    results = Path(workdir) / RESULTS
     for campaign in wf.CAMPAIGNS:
         table = read_table(results / f"{campaign}_smoke.csv")
         assert set(table) == {r.name for r in wf.grid(CONFIG, "smoke", campaign)}
@@ -272,7 +275,7 @@ def test_killed_campaign_resumes_without_repeating_runs(tmp_path, smoke_local, s
     """The whole campaign is killed (its process group: Snakemake, the job scripts, LAMMPS) once one run
     has finished and another has written a restart file; SIGTERM as a scheduler or `timeout` sends it,
     SIGKILL as a crash.  (SIGTERM to Snakemake alone makes it finish its running jobs and stop.)"""
-    runs_dir = tmp_path / CONFIG["runs"] / "smoke"
+    runs_dir = tmp_path / RUNS / "smoke"
     glob = {c: CONFIG["campaigns"][c]["restart_glob"] for c in wf.CAMPAIGNS}
 
     def state():
@@ -337,8 +340,8 @@ def test_killed_campaign_resumes_without_repeating_runs(tmp_path, smoke_local, s
     # the same (the neighbour lists are rebuilt), so its measurements agree to a tolerance
     reference, _ = smoke_local
     for campaign in wf.CAMPAIGNS:
-        a = read_table(Path(reference) / CONFIG["results"] / f"{campaign}_smoke.csv")
-        b = read_table(tmp_path / CONFIG["results"] / f"{campaign}_smoke.csv")
+        a = read_table(Path(reference) / RESULTS / f"{campaign}_smoke.csv")
+        b = read_table(tmp_path / RESULTS / f"{campaign}_smoke.csv")
         resumed = {n for n, row in b.items() if row.get("resumed_from_step")}
         same_tables({n: a[n] for n in a if n not in resumed}, {n: b[n] for n in b if n not in resumed}, 1e-9)
         same_tables({n: a[n] for n in resumed}, {n: b[n] for n in resumed}, 0.05)
@@ -384,8 +387,8 @@ def test_slurm_profile_runs_the_smoke_campaign(tmp_path, local_slurm, smoke_loca
         assert json.loads(record.read_text())["slurm_job_id"], record
     reference, _ = smoke_local
     for campaign in wf.CAMPAIGNS:
-        same_tables(read_table(Path(reference) / CONFIG["results"] / f"{campaign}_smoke.csv"),
-                    read_table(tmp_path / CONFIG["results"] / f"{campaign}_smoke.csv"), 1e-9)
+        same_tables(read_table(Path(reference) / RESULTS / f"{campaign}_smoke.csv"),
+                    read_table(tmp_path / RESULTS / f"{campaign}_smoke.csv"), 1e-9)
 
 
 def test_a_rerun_with_another_setup_does_not_resume_the_old_restart_files(tmp_path):

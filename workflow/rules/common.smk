@@ -12,8 +12,12 @@ PFSPH = str(Path(sys.executable).parent / "pfsph")
 PARAMS = ROOT / "inputs" / "params_calibrated.lmp"
 #: the blocks the decks include (${inputs}/...): a changed block changes the run, as a changed deck does
 DECK_BLOCKS = [ROOT / "inputs" / "pfsph_model.lmp", ROOT / "inputs" / "start_or_resume.lmp"]
-RUNS = config["runs"]                          # run folders, relative to snakemake's --directory
-RESULTS = config["results"]                    # tables and figures
+# one path convention for every rule: runs under <runs>/<campaign>/<size>/, tables and figures under
+# <results>/<campaign>/ (config/config.yaml runs, results), relative to snakemake's --directory
+RUNS_ROOT = config["runs"]
+RESULTS_ROOT = config["results"]
+RUNS = f"{RUNS_ROOT}/inclined"                 # the section-4 campaigns (critical, sliding): one campaign folder
+RESULTS = f"{RESULTS_ROOT}/inclined"
 SIZE = str(config["size"])
 GRID = wf.grid(config, SIZE)                   # unknown size, bad angle, theta0 without s_sf: error here
 

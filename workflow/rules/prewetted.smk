@@ -12,14 +12,14 @@ rule figure_prewetted:
     """Fig. 14 analogue (Ca against Bo sin alpha, prewetted and dry) and Fig. 15 analogue (gamma and the
     velocity ratio against mu), and the numbers drawn (summary JSON)."""
     input:
-        csv="results/prewetted/sliding_prewetted_{size}.csv",
+        csv=f"{RESULTS_ROOT}/prewetted/sliding_prewetted_{{size}}.csv",
         dry=prewetted_dry_table,
     output:
-        ca="results/prewetted/figures/ca_bo_{size}.png",
-        gamma="results/prewetted/figures/gamma_mu_{size}.png",
-        summary="results/prewetted/summary_{size}.json",
+        ca=f"{RESULTS_ROOT}/prewetted/figures/ca_bo_{{size}}.png",
+        gamma=f"{RESULTS_ROOT}/prewetted/figures/gamma_mu_{{size}}.png",
+        summary=f"{RESULTS_ROOT}/prewetted/summary_{{size}}.json",
     log:
-        "runs/prewetted/{size}/figure.log",
+        f"{RUNS_ROOT}/prewetted/{{size}}/figure.log",
     params:
         dry=lambda w, input: f"--dry {input.dry}" if input.dry else "",
         # the paper fits gamma on R > 4.31 h only: smaller drops are stuck below the critical Bond number
@@ -38,8 +38,8 @@ rule figure_prewetted:
 rule prewetted:
     """Every table and figure of the prewetted campaign of the size chosen with --config size=..."""
     input:
-        f"results/prewetted/sliding_prewetted_{SIZE}.csv",
-        f"results/prewetted/figures/ca_bo_{SIZE}.png",
-        f"results/prewetted/figures/gamma_mu_{SIZE}.png",
-        f"results/prewetted/summary_{SIZE}.json",
+        f"{RESULTS_ROOT}/prewetted/sliding_prewetted_{SIZE}.csv",
+        f"{RESULTS_ROOT}/prewetted/figures/ca_bo_{SIZE}.png",
+        f"{RESULTS_ROOT}/prewetted/figures/gamma_mu_{SIZE}.png",
+        f"{RESULTS_ROOT}/prewetted/summary_{SIZE}.json",
     localrule: True

@@ -20,10 +20,10 @@ rule table_regime:
     input:
         regime_inputs,
     output:
-        csv="results/regime/regime_{size}.csv",
-        summary="results/regime/regime_{size}.json",
+        csv=f"{RESULTS_ROOT}/regime/regime_{{size}}.csv",
+        summary=f"{RESULTS_ROOT}/regime/regime_{{size}}.json",
     log:
-        "runs/regime/{size}/table.log",
+        f"{RUNS_ROOT}/regime/{{size}}/table.log",
     params:
         sources=lambda w: json.dumps([s for s in wf.regime_sources(config, w.size)
                                       if not s["optional"] or Path(s["table"]).is_file()]),
@@ -41,11 +41,11 @@ rule table_regime:
 rule figure_regime:
     """Fig. 16 analogue: Re_max against s_sf, dry and prewetted, coloured by regime."""
     input:
-        csv="results/regime/regime_{size}.csv",
+        csv=f"{RESULTS_ROOT}/regime/regime_{{size}}.csv",
     output:
-        png="results/regime/figures/regime_{size}.png",
+        png=f"{RESULTS_ROOT}/regime/figures/regime_{{size}}.png",
     log:
-        "runs/regime/{size}/figure.log",
+        f"{RUNS_ROOT}/regime/{{size}}/figure.log",
     threads: 1
     resources:
         mem_mb=1000,
@@ -58,6 +58,6 @@ rule figure_regime:
 rule regime:
     """The regime map of the size chosen with --config size=... (and the campaigns it needs)."""
     input:
-        f"results/regime/regime_{SIZE}.csv",
-        f"results/regime/figures/regime_{SIZE}.png",
+        f"{RESULTS_ROOT}/regime/regime_{SIZE}.csv",
+        f"{RESULTS_ROOT}/regime/figures/regime_{SIZE}.png",
     localrule: True

@@ -7,12 +7,12 @@ import json
 rule figure_rough:
     """Figs. 17-18 analogue: each drop's velocity over the same drop's on the smooth wall, against zeta."""
     input:
-        csv="results/rough/sliding_rough_{size}.csv",
+        csv=f"{RESULTS_ROOT}/rough/sliding_rough_{{size}}.csv",
     output:
-        png="results/rough/figures/velocity_{size}.png",
-        summary="results/rough/summary_{size}.json",
+        png=f"{RESULTS_ROOT}/rough/figures/velocity_{{size}}.png",
+        summary=f"{RESULTS_ROOT}/rough/summary_{{size}}.json",
     log:
-        "runs/rough/{size}/figure.log",
+        f"{RUNS_ROOT}/rough/{{size}}/figure.log",
     params:
         # each wall's scene options (its rms), for the figure's series
         walls=lambda w: json.dumps({k: (v or {}).get("scene", {}) for k, v in config["rough"]["walls"].items()}),
@@ -29,7 +29,7 @@ rule figure_rough:
 rule rough:
     """Every table and figure of the rough-wall campaign of the size chosen with --config size=..."""
     input:
-        f"results/rough/sliding_rough_{SIZE}.csv",
-        f"results/rough/figures/velocity_{SIZE}.png",
-        f"results/rough/summary_{SIZE}.json",
+        f"{RESULTS_ROOT}/rough/sliding_rough_{SIZE}.csv",
+        f"{RESULTS_ROOT}/rough/figures/velocity_{SIZE}.png",
+        f"{RESULTS_ROOT}/rough/summary_{SIZE}.json",
     localrule: True

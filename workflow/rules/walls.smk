@@ -4,8 +4,8 @@
 # section-4.2 deck in its run folder through workflow/scripts/run_deck.py (resume from restart files,
 # run.json written last), as in sliding.smk.
 
-WALL_RUN = "runs/{campaign}/{size}/{entry}/T{T}_R{R}_ssf{s_sf}_a{alpha}_mu{mu}"
-WALL_SCENE = "runs/{campaign}/{size}/scenes/{entry}_T{T}_R{R}"
+WALL_RUN = f"{RUNS_ROOT}/{{campaign}}/{{size}}/{{entry}}/T{{T}}_R{{R}}_ssf{{s_sf}}_a{{alpha}}_mu{{mu}}"
+WALL_SCENE = f"{RUNS_ROOT}/{{campaign}}/{{size}}/scenes/{{entry}}_T{{T}}_R{{R}}"
 WALL_CONSTRAINTS = dict(campaign="prewetted|rough", entry=wf.ENTRY_NAME, T="[0-9.]+")
 
 _wall_grids = {}
@@ -153,7 +153,7 @@ rule analyze_wall:
 
 
 def wall_runs_of(campaign, size, filename):
-    return [f"runs/{campaign}/{size}/{key}/{filename}" for key in wall_grid(campaign, size)]
+    return [f"{RUNS_ROOT}/{campaign}/{size}/{key}/{filename}" for key in wall_grid(campaign, size)]
 
 
 rule table_wall:
@@ -162,9 +162,9 @@ rule table_wall:
         runs=lambda w: wall_runs_of(w.campaign, w.size, "run.json"),
         analyses=lambda w: wall_runs_of(w.campaign, w.size, "analysis.json"),
     output:
-        csv="results/{campaign}/sliding_{campaign}_{size}.csv",
+        csv=f"{RESULTS_ROOT}/{{campaign}}/sliding_{{campaign}}_{{size}}.csv",
     log:
-        "runs/{campaign}/{size}/table.log",
+        f"{RUNS_ROOT}/{{campaign}}/{{size}}/table.log",
     wildcard_constraints:
         campaign="prewetted|rough",
     threads: 1
