@@ -482,3 +482,21 @@ def test_the_schema_names_the_bad_value(where, value, message):
 def test_the_snakefile_validates_the_configuration(tmp_path):
     res = snakemake(tmp_path, "-n", size="Smoke!")
     assert res.returncode != 0 and "does not match" in res.stdout + res.stderr, res.stdout[-2000:] + res.stderr[-2000:]
+
+
+#: the lint that workflow/README.md ("snakemake --lint") justifies; any other is a finding
+JUSTIFIED_LINT = ("Specify a conda environment or container for each rule",
+                  "Shell command directly uses variable PY from outside of the rule",
+                  "Shell command directly uses variable SCRIPTS from outside of the rule",
+                  "Shell command directly uses variable PFSPH from outside of the rule",
+                  "Mixed rules and functions in same snakefile")
+
+
+@pytest.mark.slow
+def test_lint_reports_only_what_the_readme_justifies(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "snakemake", "--lint", "--snakefile", str(SNAKEFILE), "--directory",
+                          str(tmp_path), "--config", "size=smoke"], capture_output=True, text=True, timeout=300)
+    found = {line.strip()[2:].rstrip(".:") for line in (res.stdout + res.stderr).splitlines()
+             if line.strip().startswith("* ")}
+    assert found, "snakemake --lint printed no lint at all: is this still Snakemake's lint?"
+    assert found <= set(JUSTIFIED_LINT), sorted(found - set(JUSTIFIED_LINT))

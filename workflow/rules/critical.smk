@@ -10,6 +10,7 @@ rule run_critical:
         data=f"{RUNS}/{{size}}/critical/scenes/R{{R}}.data",
         deck=ROOT / "inputs" / campaign_config("critical")["deck"],
         blocks=DECK_BLOCKS,
+        params=PARAMS,
     output:
         json=f"{CRITICAL}/run.json",
     log:
@@ -22,7 +23,7 @@ rule run_critical:
         mem_mb=run_resources("critical", "mem_mb"),
         runtime=run_resources("critical", "runtime"),
     shell:
-        "{PY} {SCRIPTS}/run_deck.py --deck {input.deck} --params {PARAMS} --data {input.data} "
+        "{PY} {SCRIPTS}/run_deck.py --deck {input.deck} --params {input.params} --data {input.data} "
         "--workdir {params.workdir} --json {output.json} {params.args} > {log} 2>&1"
 
 

@@ -10,6 +10,7 @@ rule run_sliding:
         data=f"{RUNS}/{{size}}/sliding/scenes/R{{R}}.data",
         deck=ROOT / "inputs" / campaign_config("sliding")["deck"],
         blocks=DECK_BLOCKS,
+        params=PARAMS,
     output:
         json=f"{SLIDING}/run.json",
     log:
@@ -22,7 +23,7 @@ rule run_sliding:
         mem_mb=run_resources("sliding", "mem_mb"),
         runtime=run_resources("sliding", "runtime"),
     shell:
-        "{PY} {SCRIPTS}/run_deck.py --deck {input.deck} --params {PARAMS} --data {input.data} "
+        "{PY} {SCRIPTS}/run_deck.py --deck {input.deck} --params {input.params} --data {input.data} "
         "--workdir {params.workdir} --json {output.json} {params.args} > {log} 2>&1"
 
 
