@@ -3,9 +3,13 @@
     .venv/bin/python calibration/eos_numbers.py
 """
 
+import argparse
+
 from scipy.optimize import brentq
 
 from pfsph.params import CALIBRATED
+
+argparse.ArgumentParser(description=__doc__.split("\n\n")[0]).parse_args()
 
 EOS = CALIBRATED.eos
 S, RHO0 = EOS.scale, CALIBRATED.number_density

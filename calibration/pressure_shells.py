@@ -11,6 +11,7 @@ r < r_v is at one pressure; the shells show whether it is.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -64,15 +65,18 @@ def shell_pressures(dump: Path, radius: float, edges) -> list[tuple[float, float
     return [(edges[i], edges[i + 1], float(p[i]), int(round(counts[i] / frames))) for i in range(len(p))]
 
 
-def main() -> int:
+def main(argv=None) -> int:
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0]).parse_args(argv)
     rows = [r for r in SIGMA.rows() if r.get("status") == "ok" and float(r["R_set"]) >= 4.0
             and float(r.get("equil") or 0) > 0]
+    missing = [r["name"] for r in rows if not (PATHS.runs / SIGMA.name / r["name"] / "drop.dump").is_file()]
+    if missing:  # the table is rewritten whole: without every dump it would lose the rows of the others
+        print(f"error: no dump of {', '.join(missing)} in {PATHS.runs / SIGMA.name} (run calibration/sigma.py "
+              f"first); {TABLE}.csv is left as it is", file=sys.stderr)
+        return 2
     out = []
     for r in rows:
         dump = PATHS.runs / SIGMA.name / r["name"] / "drop.dump"
-        if not dump.is_file():
-            print(f"{r['name']}: no dump in {dump.parent} (run calibration/sigma.py first)")
-            continue
         radius = float(r["radius"])
         edges = [e for e in (0.0, 1.5, 2.5, 3.5) if e < radius - 1.6] + [radius - 1.5]  # literal: shells, h
         for lo, hi, p, n in shell_pressures(dump, radius, edges):

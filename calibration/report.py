@@ -265,7 +265,10 @@ def speed_section(plt):
     fig.savefig(PATHS.figures / "calibration_speed_accuracy.png", dpi=120)
 
 
-def main() -> int:
+def main(argv=None) -> int:
+    import argparse
+
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0]).parse_args(argv)
     import matplotlib
 
     matplotlib.use("Agg")

@@ -21,6 +21,7 @@ liquid?") make them.  Writes to ``results/structure/``:
 
 from __future__ import annotations
 
+import argparse
 import csv
 import re
 import sys
@@ -113,8 +114,15 @@ def write(path: Path, rows):
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
-def main(argv):
-    runs_dir, names = Path(argv[0]), argv[1:]
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("runs_dir", type=Path, help="the folder of the runs to measure")
+    parser.add_argument("names", nargs="+", help="the runs (RUNS_DIR/NAME.log, .dump, ...) whose rows the tables get")
+    args = parser.parse_args(argv)
+    runs_dir, names = args.runs_dir, args.names
+    missing = [n for n in names if not any((runs_dir / f"{n}{ext}").is_file() for ext in (".log", ".dump"))]
+    if missing:  # the tables are rewritten whole from the runs named
+        parser.error(f"no run {', '.join(missing)} in {runs_dir}; the tables in {OUT} are left as they are")
     OUT.mkdir(parents=True, exist_ok=True)
     summary, curves = [], {"gr": [], "msd": [], "shear": []}
     for name in names:

@@ -1,6 +1,7 @@
 """Resumable results tables (pfsph.campaign): rows keyed by name, widened headers, locked appends, costs."""
 
 import multiprocessing
+from pathlib import Path
 
 import pytest
 
@@ -73,3 +74,23 @@ def test_paths_of_a_driver(tmp_path):
     assert paths.figures == paths.results / "figures"
     with pytest.raises(ParameterError, match="not inside a pfsph checkout"):
         CampaignPaths.beside(tmp_path / "elsewhere" / "x" / "driver.py")
+
+
+DRIVERS = sorted(p for p in (Path(__file__).resolve().parents[2] / "calibration").glob("*.py")
+                 if not p.name.startswith("_"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("driver", DRIVERS, ids=[p.stem for p in DRIVERS])
+def test_a_driver_s_help_runs_nothing_and_leaves_the_results_as_they_are(driver):
+    """``--help`` answers with the usage; no driver reads it as a folder, a case or nothing and rewrites a table."""
+    import subprocess
+    import sys
+
+    results = driver.parents[1] / "results"
+    before = {p: p.stat().st_mtime_ns for p in results.rglob("*") if p.is_file()}
+    res = subprocess.run([sys.executable, str(driver), "--help"], capture_output=True, text=True, timeout=120,
+                         cwd=driver.parents[1])
+    assert res.returncode == 0 and "usage:" in res.stdout.lower(), res.stdout[-500:] + res.stderr[-500:]
+    after = {p: p.stat().st_mtime_ns for p in results.rglob("*") if p.is_file()}
+    assert after == before, sorted(str(p) for p in set(after) ^ set(before) | {p for p in before if after.get(p) != before[p]})
