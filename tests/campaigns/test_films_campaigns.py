@@ -16,7 +16,6 @@
 from __future__ import annotations
 
 import copy
-import csv
 import inspect
 import json
 import math
@@ -38,37 +37,13 @@ from pfsph.analysis import sliding, synthetic
 from pfsph.analysis.drop import SurfaceMap
 from pfsph.errors import ParameterError
 from pfsph.params import NUMBER_DENSITY, PAPER_LITERAL, S_SF_FOR_PAPER_THETA, spacing
+from snakemake_records import SNAKEFILE, jobs_in_log, job_stats, metadata, read_table, recorded, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
-SNAKEFILE = ROOT / "workflow" / "Snakefile"
 CONFIG = wf.load_config(ROOT / "config" / "config.yaml")
 #: a film LAMMPS can start: the lattice placement of pfsph.scene.prewet (a film at uniformly random x, y
 #: holds pairs whose summed density exceeds the EOS's singularity, and fix pfsph/density stops at step 0)
 RUNNABLE_FILM = "placement" in inspect.signature(scene.prewet).parameters
-
-
-def snakemake(workdir, *args, size="smoke", timeout=600, **popen):
-    # the target and options first: snakemake's --config takes every word after it
-    cmd = [sys.executable, "-m", "snakemake", *args, "--snakefile", str(SNAKEFILE), "--directory", str(workdir),
-           "--profile", str(ROOT / "profiles" / "local"), "--config", f"size={size}"]
-    if popen:
-        return subprocess.Popen(cmd, stdout=popen.pop("stdout"), stderr=subprocess.STDOUT, text=True, **popen)
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, check=False)
-
-
-def job_stats(output):
-    stats = {}
-    for line in output.split("Job stats:", 1)[1].splitlines()[3:]:
-        parts = line.split()
-        if len(parts) != 2 or not parts[1].isdigit():
-            break
-        stats[parts[0]] = int(parts[1])
-    return stats
-
-
-def read_table(path):
-    with open(path, newline="", encoding="utf-8") as fh:
-        return {row["name"]: row for row in csv.DictReader(fh)}
 
 
 def as_list(x):
@@ -469,7 +444,6 @@ def test_rough_smoke_campaign_runs(rough_smoke):
 def test_killed_rough_campaign_resumes_without_repeating_runs(tmp_path, rough_smoke):
     """SIGKILL to the whole campaign (one core: one run at a time) once Snakemake has recorded a finished run;
     started again, it runs the others and not that one, and the table is the uninterrupted campaign's."""
-    from test_workflow import jobs_in_log, metadata, recorded
 
     def finished():
         return [p for p in tmp_path.glob("runs/rough/smoke/*/*/run.json") if recorded(tmp_path, p.relative_to(tmp_path))]

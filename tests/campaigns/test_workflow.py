@@ -12,9 +12,7 @@ Every campaign runs in a temporary folder (snakemake --directory), never in the 
 
 from __future__ import annotations
 
-import base64
 import copy
-import csv
 import json
 import math
 import os
@@ -31,9 +29,9 @@ import pytest
 from pfsph import workflow as wf
 from pfsph.params import NUMBER_DENSITY, S_SF_FOR_PAPER_THETA
 from pfsph.errors import ParameterError
+from snakemake_records import SNAKEFILE, jobs_in_log, job_stats, metadata, read_table, recorded, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
-SNAKEFILE = ROOT / "workflow" / "Snakefile"
 CONFIG = wf.load_config(ROOT / "config" / "config.yaml")
 #: the folders of the section-4 campaigns, <runs>/inclined and <results>/inclined (one convention for all)
 RUNS = Path(CONFIG["runs"]) / "inclined"
@@ -48,15 +46,6 @@ def provenance(key):
     return key in COST_COLUMNS or key.startswith("joined")
 
 
-def snakemake(workdir, *args, profile="local", size="smoke", timeout=300, **popen):
-    """snakemake on the campaign workflow, runs and results in ``workdir``."""
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(workdir),
-           "--profile", str(ROOT / "profiles" / profile), "--config", f"size={size}", *args]
-    if popen:
-        return subprocess.Popen(cmd, stdout=popen.pop("stdout"), stderr=subprocess.STDOUT, text=True, **popen)
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, check=False)
-
-
 def expected_jobs(size):
     """Jobs of a size's campaign, counted from config/config.yaml independently of the workflow."""
     sc = CONFIG["sizes"][size]
@@ -68,43 +57,8 @@ def expected_jobs(size):
             "figure_throughput": 1, "all": 1}
 
 
-def job_stats(output):
-    """The 'Job stats' table of a Snakemake run: {rule: count}."""
-    stats = {}
-    block = output.split("Job stats:", 1)[1]
-    for line in block.splitlines()[3:]:
-        parts = line.split()
-        if len(parts) != 2 or not parts[1].isdigit():
-            break
-        stats[parts[0]] = int(parts[1])
-    return stats
-
-
-def read_table(path):
-    with open(path, newline="", encoding="utf-8") as fh:
-        return {row["name"]: row for row in csv.DictReader(fh)}
-
-
 def run_records(workdir, size="smoke"):
     return sorted((Path(workdir) / RUNS / size).glob("*/*/run.json"))
-
-
-def metadata(workdir, output):
-    """Snakemake's record of an output file (.snakemake/metadata), or None."""
-    name = base64.urlsafe_b64encode(str(output).encode()).decode()
-    path = Path(workdir) / ".snakemake" / "metadata" / name
-    return json.loads(path.read_text()) if path.is_file() else None
-
-
-def recorded(workdir, output):
-    """Whether Snakemake recorded the job of ``output`` as finished: metadata written, no incomplete mark."""
-    name = base64.urlsafe_b64encode(str(output).encode()).decode()
-    return metadata(workdir, output) is not None and not (Path(workdir) / ".snakemake" / "incomplete" / name).exists()
-
-
-def jobs_in_log(log_text):
-    """Outputs of the jobs that one Snakemake invocation started, from its log (.snakemake/log/*.log)."""
-    return {o.strip() for line in re.findall(r"^\s+output: (.+)$", log_text, flags=re.M) for o in line.split(",")}
 
 
 NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
