@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DumpError
+from .errors import DumpError, existing_file
 
 #: Columns every pfsph analysis needs.
 BASE_COLUMNS = ("id", "type", "x", "y", "z")
@@ -32,16 +32,6 @@ BASE_COLUMNS = ("id", "type", "x", "y", "z")
 STRESS_COLUMNS = ("c_stress[1]", "c_stress[2]", "c_stress[3]")
 #: Density and pressure from ``fix pfsph/density``.
 DENSITY_COLUMNS = ("f_dens[1]", "f_dens[2]")
-
-
-def _existing_file(path, what, error):
-    """``path`` as a Path, or ``error`` saying that the ``what`` does not exist or is not a file."""
-    path = Path(path)
-    if not path.exists():
-        raise error(f"{what} {str(path)!r} does not exist")
-    if not path.is_file():
-        raise error(f"{what} {str(path)!r} is not a file")
-    return path
 
 
 def dump_columns(path):
@@ -61,7 +51,7 @@ def dump_columns(path):
     DumpError
         If the file is missing, empty, not a text dump, or ends inside its first header.
     """
-    path = _existing_file(path, "dump file", DumpError)
+    path = existing_file(path, "dump file", DumpError)
     with open(path, encoding="utf-8", errors="replace") as fh:
         for i, line in enumerate(fh):
             if line.startswith("ITEM: ATOMS"):
@@ -278,7 +268,7 @@ def read_data(path):
 
     from .scene.core import Scene
 
-    path = _existing_file(path, "data file", DumpError)
+    path = existing_file(path, "data file", DumpError)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

@@ -51,6 +51,18 @@ class FitError(PfsphError):
     """A fit has too few points or is ill-conditioned."""
 
 
+def existing_file(path, what, error):
+    """``path`` as a Path, or ``error`` (a PfsphError class) saying that the ``what`` does not exist or is not a file."""
+    from pathlib import Path
+
+    path = Path(path)
+    if not path.exists():
+        raise error(f"{what} {str(path)!r} does not exist")
+    if not path.is_file():
+        raise error(f"{what} {str(path)!r} is not a file")
+    return path
+
+
 def check_positive(name, value):
     """``value`` as a float, or a :class:`~pfsph.errors.ParameterError` naming ``name`` if not positive and finite."""
     try:

@@ -48,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import LogError
+from .errors import LogError, existing_file
 
 #: lines of the MPI launcher or the shell that mean the process died
 CRASH_PATTERNS = (r"exited on signal", r"BAD TERMINATION", r"Segmentation fault", r"MPI_Abort",
@@ -57,7 +57,7 @@ CRASH_PATTERNS = (r"exited on signal", r"BAD TERMINATION", r"Segmentation fault"
 _ERROR = re.compile(r"^\s*ERROR\b")
 WARNING_LINE = re.compile(r"^\s*WARNING\b")
 _HEADER = re.compile(r"^\s*Step\s")
-_LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+_LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 _TOTAL = re.compile(r"^Total wall time: (\d+):(\d+):(\d+)", re.M)
 _LOST = re.compile(r"Lost atoms")
 # fix pfsph/wall/active store yes: the Atoms column counts the atoms LAMMPS holds, which rises and
@@ -76,15 +76,8 @@ _CRASH = re.compile("|".join(CRASH_PATTERNS), re.MULTILINE)
 THERMO_STEP = re.compile(r"^\s*(\d+)\s+[-+0-9.eE]")
 
 
-def _existing(path) -> Path:
-    path = Path(path)
-    if not path.is_file():
-        raise LogError(f"log file {str(path)!r} does not exist")
-    return path
-
-
 def _text(path) -> str:
-    return _existing(path).read_text(encoding="utf-8", errors="replace")
+    return existing_file(path, "log file", LogError).read_text(encoding="utf-8", errors="replace")
 
 
 def _number(token: str) -> float | None:
@@ -178,7 +171,7 @@ def read_thermo(path) -> list[dict]:
         If the file is missing or unreadable, or holds no finished thermo block (a log killed in its
         first run: read it with :func:`thermo_blocks`).
     """
-    path = _existing(path)
+    path = existing_file(path, "log file", LogError)
     try:
         from lammps.formats import LogFile
     except ImportError as exc:
@@ -301,7 +294,7 @@ class LoopSummary:
 
 def loop_summaries(text: str) -> list[LoopSummary]:
     """Every ``Loop time`` line of a log's text, each with the timer table and statistics that follow it."""
-    matches = list(re.finditer(_LOOP.pattern, text, re.M))
+    matches = list(_LOOP.finditer(text))
     out = []
     for k, match in enumerate(matches):
         after = text[match.end():matches[k + 1].start() if k + 1 < len(matches) else len(text)]
@@ -446,5 +439,5 @@ def scan_log_text(text: str, name: str = "") -> LogScan:
 
 def scan_log(path) -> LogScan:
     """Scan a LAMMPS log file; see :class:`LogScan`."""
-    path = _existing(path)
+    path = existing_file(path, "log file", LogError)
     return scan_log_text(path.read_text(encoding="utf-8", errors="replace"), name=str(path))

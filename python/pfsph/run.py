@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .decks import find_deck, include_path
+from .dumpio import data_atom_count
 from .errors import MissingFileError, ParameterError, PfsphError
 from .lammps_log import THERMO_STEP, scan_log_text, total_wall_seconds
 from .plugin import lammps_environment
@@ -328,12 +329,8 @@ def count_atoms(data: Path):
         counts = json.loads(meta.read_text()).get("counts", {})
         if "total" in counts:
             return counts
-    with open(data, encoding="utf-8") as fh:
-        for _, line in zip(range(20), fh):
-            m = re.match(r"\s*(\d+)\s+atoms", line)
-            if m:
-                return {"total": int(m.group(1))}
-    return {}
+    total = data_atom_count(data)
+    return {"total": total} if total else {}
 
 
 def _echo(text, end="\n"):

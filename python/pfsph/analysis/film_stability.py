@@ -241,7 +241,7 @@ class FilmStability(DropAnalysis):
     results.wet_map : numpy.ndarray of bool, shape (nx, ny)
         Wet cells of the last frame.
     results.summary : dict
-        The numbers of the run, JSON-ready (:meth:`summary_dict`).
+        The numbers of the run, JSON-ready (:meth:`_summary`).
     """
 
     PER_FRAME = (PerFrame("covered"), PerFrame("n_patches", int), PerFrame("n_holes", int),
@@ -291,9 +291,6 @@ class FilmStability(DropAnalysis):
         r.wet_map = self._wet
 
     def _summary(self):
-        return self.summary_dict()
-
-    def summary_dict(self):
         """The numbers of the run, JSON-ready.
 
         Returns

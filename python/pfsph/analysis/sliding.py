@@ -388,6 +388,7 @@ class SlidingDrop(DropAnalysis):
         super()._prepare()
         prepare_track(self)
         self._no_drop = np.zeros(self.n_frames, bool)
+        self._spread = False  # set in _conclude when the drop spread into a film
 
     def _single_frame(self):
         lengths = self._ts.dimensions[:3].astype(float)
@@ -459,7 +460,7 @@ class SlidingDrop(DropAnalysis):
             r.v_com, r.v_com_err = fit_velocity(t[idx], r.com[idx, 0])
 
     def _summary(self):
-        return self.spread_summary() if getattr(self, "_spread", False) else self.summary_dict()
+        return self.spread_summary() if self._spread else self.summary_dict()
 
     # ------------------------------------------------------------------------- numbers of the run
 
