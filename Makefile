@@ -79,7 +79,7 @@ campaign: install
 # results/*.csv alone (runs nothing; docs/convergence.md)
 figures: install
 	$(VENV)/bin/pfsph plot convergence
-	$(PY) calibration/stability_map.py laptop --figures
+	$(PY) -m pfsph.calibration figures stability-map laptop
 
 # LAMMPS from Debian's source package built with Open MPI (cached in
 # /var/cache/pfsph by version), pfsph as its plugin and compiled into it.

@@ -394,3 +394,45 @@ regime:                          # Fig. 16: Re_max against s_sf, dry and prewett
         - {table: "rough/sliding_rough_{size}.csv", walls: [smooth], optional: true}
     laptop: *regime_sources
     paper: *regime_sources
+
+# The calibration campaigns (docs/calibration.md, docs/stability.md, docs/convergence.md, docs/model.md 11):
+# pfsph campaign CAMPAIGN SIZE.  What a case runs and measures, and the cases of each size, live in
+# pfsph.calibration.<module> (python -m pfsph.calibration list CAMPAIGN SIZE); here, per size, the table it
+# writes (relative to <results>), its extra tables and the Slurm request of one case (minutes, MB).  Runs go
+# to <runs>/<campaign>/<size>/<case>/.  smoke is CI's (seconds, not physics); the committed laptop tables
+# (and convergence's landing) are read as they are: their rows ran these cases through the drivers the
+# engine replaced, and a laptop rerun rewrites a table whole from the records of its cases.
+calibration:
+  sigma-slab:
+    sizes:
+      smoke: {table: calibration/sigma_slab_smoke.csv, runtime: 10, mem_mb: 1000}
+      laptop: {table: calibration/sigma_slab.csv, runtime: 120, mem_mb: 2000}
+  contact-angle:
+    sizes:
+      smoke: {table: calibration/contact_angle_smoke.csv, runtime: 10, mem_mb: 1000}
+      laptop: {table: calibration/contact_angle.csv, runtime: 600, mem_mb: 2000}
+  low-angles:
+    sizes:
+      smoke: {table: calibration/low_angles_smoke.csv, runtime: 10, mem_mb: 1000}
+      laptop: {table: calibration/low_angles.csv, runtime: 600, mem_mb: 2000}
+  film-map:
+    sizes:
+      smoke: {table: films/film_stability_smoke.csv, extra: {frames: films/film_stability_smoke_frames.csv},
+              runtime: 10, mem_mb: 1000}
+      laptop: {table: films/film_stability_laptop.csv, extra: {frames: films/film_stability_laptop_frames.csv},
+               runtime: 240, mem_mb: 2000}
+  stability-map:
+    sizes:
+      smoke: {table: stability/map_smoke.csv, runtime: 10, mem_mb: 1000}
+      laptop: {table: stability/map_laptop.csv, runtime: 30, mem_mb: 2000}
+  convergence:
+    sizes:
+      smoke: {table: convergence/theta0_smoke.csv, runtime: 10, mem_mb: 1000}
+      landing: {table: convergence/theta0_landing.csv, runtime: 600, mem_mb: 4000}
+      hold: {table: convergence/theta0_hold.csv, runtime: 300, mem_mb: 2000}
+  structure:
+    sizes:
+      smoke: {table: structure/summary_smoke.csv, runtime: 10, mem_mb: 1000,
+              extra: {gr: structure/gr_smoke.csv, msd: structure/msd_smoke.csv, shear: structure/shear_smoke.csv}}
+      laptop: {table: structure/summary.csv, runtime: 60, mem_mb: 2000,
+               extra: {gr: structure/gr.csv, msd: structure/msd.csv, shear: structure/shear.csv}}

@@ -1,6 +1,6 @@
 """Resumable results tables of campaigns: one CSV row per finished run, with its cost.
 
-A campaign driver (``calibration/*.py`` today) runs cases one by one and appends
+A campaign case (:mod:`pfsph.calibration`, or a driver of ``calibration/*.py``) appends
 one row per run to ``results/<campaign>/<table>.csv``.  A row whose ``name`` is
 already in the table is not run again, so a campaign that was stopped resumes
 where it stopped and loses nothing it had finished.  Every row carries the cost

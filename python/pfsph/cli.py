@@ -15,7 +15,8 @@ Examples
     pfsph demo --s-sf 0.01                # the sessile-drop demo; --free-drop for the free drop
     pfsph bench --cells 8 --ranks 1
     pfsph campaign status results/
-    pfsph campaign run contact-angle --list
+    pfsph campaign contact-angle smoke
+    pfsph campaign run sigma --list
     pfsph campaign classify runs/x/log.lammps --exit-code 0   # stable, inaccurate or failed, and why
     pfsph plot convergence                # error against cost from results/*.csv (make figures)
 
@@ -435,6 +436,12 @@ def _cmd_campaign_list(args):
         for name, target in workflow.TARGETS.items():
             sizes = config["sizes"] if name == "inclined" else config[name]["sizes"]
             rows.append((name, "snakemake", " ".join(sizes), f"pfsph campaign {name} SIZE (target {target})"))
+        from . import calibration
+
+        for name, section in (config.get("calibration") or {}).items():
+            doc = (calibration.module(name).__doc__ or "").strip().splitlines()
+            rows.append((name, "snakemake", " ".join(section["sizes"]),
+                         (doc[0] if doc else "") + f" (pfsph campaign {name} SIZE, target {name.replace('-', '_')})"))
         for driver in sorted((root / DRIVER_FOLDER).glob("*.py")):
             if driver.stem.startswith("_"):
                 continue
@@ -558,7 +565,8 @@ def _add_inclined_options(p):
 
 
 def _cmd_campaign_inclined(args):
-    """``pfsph campaign inclined|prewetted|rough|regime SIZE``: Snakemake on the campaign's target."""
+    """``pfsph campaign inclined|prewetted|rough|regime|<calibration campaign>|calibration SIZE``: Snakemake on
+    the campaign's target."""
     import importlib.util
 
     from . import workflow
@@ -575,8 +583,22 @@ def _cmd_campaign_inclined(args):
     root = _workflow_root()
     config = workflow.load_config(root / "config" / "config.yaml")
     # an unknown size or a bad grid stops here, before Snakemake starts
+    calibration_names = tuple(config.get("calibration") or {})
     if name == "inclined":
         workflow.grid(config, args.size)
+    elif name == "calibration":
+        from . import calibration
+
+        have = [c for c in calibration_names if args.size in config["calibration"][c]["sizes"]]
+        if not have:
+            raise ParameterError(f"no calibration campaign has the size {args.size!r}: the sizes are "
+                                 + ", ".join(sorted({z for c in calibration_names for z in config["calibration"][c]["sizes"]})))
+        for c in have:
+            calibration.tables(config, c, args.size)
+    elif name in calibration_names:
+        from . import calibration
+
+        calibration.tables(config, name, args.size)
     elif name == "regime":
         workflow.regime_sources(config, args.size)
     else:
@@ -598,7 +620,7 @@ def _cmd_campaign_inclined(args):
         cmd += ["--cores", str(args.cores)]
     cmd += args.snakemake_args
     if name != "inclined":  # the target first: snakemake's --config and --quiet take every word after them
-        cmd.insert(3, workflow.TARGETS[name])
+        cmd.insert(3, workflow.TARGETS.get(name, name.replace("-", "_")))
     with _front_door(directory):
         if workflow.stale_locks(directory):  # a campaign killed by SIGKILL (or a crash) left Snakemake's locks
             print(f"pfsph campaign {name}: removing the locks a killed campaign left in "
@@ -882,7 +904,7 @@ def build_parser():
     q.add_argument("--json", help="also write the summaries here")
     q.set_defaults(func=_cmd_campaign_status)
     q = cs.add_parser("run", help=f"run a driver of {DRIVER_FOLDER}/ from the checkout's root with this python",
-                      epilog=f"Example: pfsph campaign run contact-angle --only R2-s0.06. Drivers: the .py files of "
+                      epilog=f"Example: pfsph campaign run sigma --only R4.0-shared-lattice. Drivers: the .py files of "
                              f"{DRIVER_FOLDER}/.")
     q.add_argument("driver", nargs="?", metavar="DRIVER",
                    help="driver name, e.g. contact-angle or contact_angle; without one: list the drivers")
@@ -929,6 +951,18 @@ def build_parser():
                                  f"pfsph campaign {name} paper --profile slurm. Every other argument goes to "
                                  "snakemake. The grids: config/config.yaml; workflow/README.md.")
         q.add_argument("size", metavar="SIZE", help="the grid of config/config.yaml: smoke, laptop, paper or resolution")
+        _add_inclined_options(q)
+        q.add_argument("snakemake_args", nargs=argparse.REMAINDER, metavar="...", help="snakemake arguments")
+        q.set_defaults(func=_cmd_campaign_inclined, workflow_campaign=name)
+    from .calibration import CAMPAIGNS as CALIBRATION
+
+    for name in (*CALIBRATION, "calibration"):
+        what = "every calibration campaign of the size" if name == "calibration" else f"the calibration campaign {name}"
+        q = cs.add_parser(name, help=f"run {what} with Snakemake (pfsph.calibration; its tables: config/config.yaml)",
+                          epilog=f"Examples: pfsph campaign {name} smoke; pfsph campaign {name} laptop -n (dry run). "
+                                 "Every other argument goes to snakemake. python -m pfsph.calibration list shows the "
+                                 "cases of each size; workflow/README.md.")
+        q.add_argument("size", metavar="SIZE", help="a size of the campaign in config/config.yaml (smoke, laptop, ...)")
         _add_inclined_options(q)
         q.add_argument("snakemake_args", nargs=argparse.REMAINDER, metavar="...", help="snakemake arguments")
         q.set_defaults(func=_cmd_campaign_inclined, workflow_campaign=name)

@@ -255,7 +255,7 @@ def plot_film_stability(rows, frames=(), title=None, threshold=None):
     Parameters
     ----------
     rows : sequence of dict
-        Rows of a film-stability table (``calibration/film_stability.py``): ``name``, ``s_sf``,
+        Rows of a film-stability table (:mod:`pfsph.calibration.film_stability`): ``name``, ``s_sf``,
         ``thickness``, ``verdict`` (``stable`` or ``broken``), ``breakup_after``, ``covered_min``,
         ``leak_max``, ``high_fraction_last`` (fluid piled up above the second layer), ``theta0`` (the paper's
         angle, or empty), ``paper`` (its statement, ``broken`` or ``-``).

@@ -16,7 +16,7 @@ in one knob:
   the same case with short and long stages, where both went through the same s_sf before;
 * ``wall_thickness``: 1 h and 2 h walls, where both went through the same s_sf before;
 * ``equil``: the equilibration of the free drops (1000 and 4000 steps at mu = 30);
-* the tables ``convergence/theta0_<size>.csv`` of the sequence driver ``calibration/convergence.py``
+* the tables ``convergence/theta0_<size>.csv`` of the sequence campaign :mod:`pfsph.calibration.convergence`
   (one-stage landings in R and in hold length; not the smoke size);
 * ``R_fixed_bo``: the inclined campaigns' size ``resolution`` (``inclined/critical_resolution.csv``,
   ``inclined/sliding_resolution.csv``), R at fixed Bo and Bo' (g ~ R^-2, stage lengths ~ R^2).
@@ -108,7 +108,7 @@ MISSING = (
     ("dt_factors", "no convergence run varies the factors of fix pfsph/dt yet (the sessile deck takes them as "
                    "-var cv ca cmu cs; the stability map varies them up to failure)"),
 )
-#: the stationarity tolerance of the held stages whose rows predate the tol column (calibration/contact_angle.py
+#: the stationarity tolerance of the held stages whose rows predate the tol column (pfsph.calibration.contact_angle
 #: DEFAULTS: 0.005 h per chunk)
 OLD_TOL = 0.005
 
@@ -402,7 +402,7 @@ def _knob_label(knob, row) -> str:
 
 
 def driver_series(results: Path) -> list:
-    """Landing sequences of the convergence driver (calibration/convergence.py): the tables
+    """Landing sequences of the convergence driver (pfsph.calibration.convergence): the tables
     ``convergence/theta0_<size>.csv`` but the smoke one; runs classified failed are left out."""
     out = []
     for path in sorted((results / "convergence").glob("theta0_*.csv")):

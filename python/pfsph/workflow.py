@@ -675,3 +675,4 @@ def stale_locks(directory) -> list[Path]:
     """The Snakemake locks of ``directory`` that no running Snakemake holds (a killed campaign left them)."""
     locks = sorted((Path(directory) / ".snakemake" / "locks").glob("*.lock"))
     return locks if locks and not running_snakemakes(directory) else []
+

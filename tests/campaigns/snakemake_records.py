@@ -8,6 +8,7 @@ from __future__ import annotations
 import base64
 import csv
 import json
+import math
 import re
 import subprocess
 import sys
@@ -60,3 +61,42 @@ def recorded(workdir, output):
 def jobs_in_log(log_text):
     """Outputs of the jobs that one Snakemake invocation started, from its log (.snakemake/log/*.log)."""
     return {o.strip() for line in re.findall(r"^\s+output: (.+)$", log_text, flags=re.M) for o in line.split(",")}
+
+
+#: columns that differ between two runs of the same campaign: the cost, where it ran, and how it got
+#: there (a resumed run has two dumps and two logs, joined by the analysis)
+COST_COLUMNS = {"wall_s", "lammps_wall_s", "core_hours", "particle_steps_per_core_s", "host", "slurm_job_id",
+                "attempts", "resumed_from_step", "steps_run", "log", "dumps", "logs",
+                # the calibration campaigns' cost: per run, or per case where a case has a row per stage
+                "wall_s_case", "core_s", "core_s_case", "core_seconds"}
+
+
+def provenance(key):
+    return key in COST_COLUMNS or key.startswith("joined")
+
+
+NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
+#: where in its sources LAMMPS raised an ERROR, "(/path/fix_pfsph_density.cpp:347)": the checkout's path and
+#: a line number, not a result
+SOURCE_LOCATION = re.compile(r"\s*\([^()\s]+\.(?:cpp|h):\d+\)")
+
+
+def same_tables(a, b, tolerance):
+    """Two results tables with the same rows and the same values, cost columns aside; numbers to
+    ``tolerance`` (relative, or absolute near 0)."""
+    assert set(a) == set(b)
+    for name in a:
+        for key in (k for k in a[name] if not provenance(k)):
+            x, y = (SOURCE_LOCATION.sub("", t[name].get(key, "")) for t in (a, b))
+            try:
+                fx, fy = float(x), float(y)
+            except ValueError:
+                # text (a reason, a detail) may quote measured numbers: same words, numbers to the tolerance
+                nx, ny = NUMBER.findall(x), NUMBER.findall(y)
+                assert NUMBER.sub("#", x) == NUMBER.sub("#", y) and len(nx) == len(ny), (name, key, x, y)
+                assert all(math.isclose(float(u), float(v), rel_tol=tolerance, abs_tol=tolerance)
+                           for u, v in zip(nx, ny)), (name, key, x, y)
+                continue
+            if math.isnan(fx) and math.isnan(fy):
+                continue
+            assert math.isclose(fx, fy, rel_tol=tolerance, abs_tol=tolerance), (name, key, x, y)

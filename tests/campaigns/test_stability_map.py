@@ -1,4 +1,4 @@
-"""The stability map's driver (calibration/stability_map.py): its grid, its classification and its smoke size.
+"""The stability map (pfsph.calibration.stability_map): its grid, its classification and its smoke size.
 
 * the sessile deck exposes fix pfsph/dt's factors as -var knobs whose defaults are the fix's own (and the deck's
   dtmax 0.1), so the default run is unchanged;
@@ -14,7 +14,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import re
 
 import pytest
@@ -28,10 +27,9 @@ from pfsph.stability import FAILED, INACCURATE, STABLE
 
 
 def _driver():
-    spec = importlib.util.spec_from_file_location("stability_map_driver", REPO / "calibration" / "stability_map.py")
-    driver = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(driver)
-    return driver
+    from pfsph.calibration import stability_map
+
+    return stability_map
 
 
 def test_deck_exposes_the_time_step_factors_with_the_fix_defaults():
@@ -98,12 +96,12 @@ def test_smoke_runs_one_stable_and_one_failed_point(tmp_path):
     d = _driver()
     table = ResultsTable(tmp_path / "map_smoke.csv")
     stable, failed = d.points("smoke")
-    row = d.run_one("smoke", stable, table, runs=tmp_path / "runs")
+    row = d.run_one("smoke", stable, table, tmp_path / "runs" / stable["name"])
     assert row["stability"] == STABLE, row["stability_reason"]
     assert abs(row["theta_cap"] - row["theta_ref"]) <= row["theta_tol"] and row["leak_deep"] == 0
     assert row["last_step"] == d.steps("smoke") and row["detected_by"] == "-"
     assert 0 < row["dt_min"] <= row["dt_max"] <= stable["dtmax"] and row["core_s"] > 0
-    row = d.run_one("smoke", failed, table, runs=tmp_path / "runs")
+    row = d.run_one("smoke", failed, table, tmp_path / "runs" / failed["name"])
     assert row["stability"] == FAILED
     assert row["detected_by"] in ("density", "check"), row["stability_reason"]
     assert row["run_time_message"].startswith("ERROR: Fix pfsph/")
@@ -121,14 +119,14 @@ def test_silent_failures_of_the_map_are_warned_at_smoke_size(tmp_path):
     d = _driver()
     laptop = {p["name"]: p for p in d.points("laptop")}
     table = ResultsTable(tmp_path / "map_smoke.csv")
-    baseline = d.run_one("smoke", d.points("smoke")[0], table, runs=tmp_path / "runs")
+    baseline = d.run_one("smoke", d.points("smoke")[0], table, tmp_path / "runs" / d.points("smoke")[0]["name"])
     warned = scan_log(tmp_path / "runs" / baseline["name"] / "log.lammps").warnings
     assert not [w for w in warned if "drop off the wall" in w or "WARNING: cohesion" in w], warned
-    lifted = d.run_one("smoke", laptop["S0.8"], table, runs=tmp_path / "runs")
+    lifted = d.run_one("smoke", laptop["S0.8"], table, tmp_path / "runs" / "S0.8")
     assert lifted["stability"] == INACCURATE and lifted["detected_by"] == "deck-warning"
     assert re.match(r"WARNING: drop off the wall at s_sf = 0.06, step \d+: its lowest particle is 0\.[5-9]\d* h",
                     lifted["run_time_message"]), lifted["run_time_message"]
-    each = d.run_one("smoke", laptop["cohesion-each-ssf0.06"], table, runs=tmp_path / "runs")
+    each = d.run_one("smoke", laptop["cohesion-each-ssf0.06"], table, tmp_path / "runs" / "cohesion-each-ssf0.06")
     assert each["stability"] == INACCURATE and each["detected_by"] == "deck-warning"
     assert each["run_time_message"].startswith("WARNING: cohesion each with the calibrated set")
 

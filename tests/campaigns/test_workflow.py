@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import copy
 import json
-import math
 import os
 import re
 import shutil
@@ -29,23 +28,14 @@ import pytest
 from pfsph import workflow as wf
 from pfsph.params import NUMBER_DENSITY, S_SF_FOR_PAPER_THETA
 from pfsph.errors import ParameterError
-from snakemake_records import SNAKEFILE, jobs_in_log, job_stats, metadata, read_table, recorded, snakemake
+from snakemake_records import (SNAKEFILE, jobs_in_log, job_stats, metadata, read_table, recorded, same_tables,
+                               snakemake)
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = wf.load_config(ROOT / "config" / "config.yaml")
 #: the folders of the section-4 campaigns, <runs>/inclined and <results>/inclined (one convention for all)
 RUNS = Path(CONFIG["runs"]) / "inclined"
 RESULTS = Path(CONFIG["results"]) / "inclined"
-#: columns that differ between two runs of the same campaign: the cost, where it ran, and how it got
-#: there (a resumed run has two dumps and two logs, joined by the analysis)
-COST_COLUMNS = {"wall_s", "lammps_wall_s", "core_hours", "particle_steps_per_core_s", "host", "slurm_job_id",
-                "attempts", "resumed_from_step", "steps_run", "log", "dumps", "logs"}
-
-
-def provenance(key):
-    return key in COST_COLUMNS or key.startswith("joined")
-
-
 def expected_jobs(size):
     """Jobs of a size's campaign, counted from config/config.yaml independently of the workflow."""
     sc = CONFIG["sizes"][size]
@@ -59,30 +49,6 @@ def expected_jobs(size):
 
 def run_records(workdir, size="smoke"):
     return sorted((Path(workdir) / RUNS / size).glob("*/*/run.json"))
-
-
-NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
-
-
-def same_tables(a, b, tolerance):
-    """Two results tables with the same rows and the same values, cost columns aside; numbers to
-    ``tolerance`` (relative, or absolute near 0)."""
-    assert set(a) == set(b)
-    for name in a:
-        for key in (k for k in a[name] if not provenance(k)):
-            x, y = a[name].get(key, ""), b[name].get(key, "")
-            try:
-                fx, fy = float(x), float(y)
-            except ValueError:
-                # text (a reason, a detail) may quote measured numbers: same words, numbers to the tolerance
-                nx, ny = NUMBER.findall(x), NUMBER.findall(y)
-                assert NUMBER.sub("#", x) == NUMBER.sub("#", y) and len(nx) == len(ny), (name, key, x, y)
-                assert all(math.isclose(float(u), float(v), rel_tol=tolerance, abs_tol=tolerance)
-                           for u, v in zip(nx, ny)), (name, key, x, y)
-                continue
-            if math.isnan(fx) and math.isnan(fy):
-                continue
-            assert math.isclose(fx, fy, rel_tol=tolerance, abs_tol=tolerance), (name, key, x, y)
 
 
 # ----------------------------------------------------------------------------- grid

@@ -279,18 +279,16 @@ def test_figures_entry_point_redraws_without_running(tmp_path, monkeypatch):
     assert (tmp_path / "out" / "figures" / "convergence_theta_advancing.png").stat().st_size > 0
 
 
-def test_sequence_driver_lists_its_grids(capsys):
-    """calibration/convergence.py: the grids and their cost, without running (its smoke size ran in ~20 s)."""
-    import importlib.util
+def test_sequence_grids_and_their_cases():
+    """pfsph.calibration.convergence: the grids and the setup of each case, without running (its smoke size
+    runs in the calibration campaign's test)."""
+    from pfsph.calibration import convergence
 
-    spec = importlib.util.spec_from_file_location("convergence_driver", REPO / "calibration" / "convergence.py")
-    driver = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(driver)
-    assert [r[0] for r in driver.runs("smoke")] == ["R1.5-ssf0.06-hold500x1", "R2-ssf0.06-hold500x1"]
-    landing = driver.runs("landing")
+    assert [r[0] for r in convergence.runs("smoke")] == ["R1.5-ssf0.06-hold500x1", "R2-ssf0.06-hold500x1"]
+    landing = convergence.runs("landing")
     assert len(landing) == 21 and {r[1] for r in landing} == {2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0}
-    assert [driver.box(r) for r in (2.0, 2.5, 3.0, 3.5, 4.0)] == [12, 14, 16, 18, 20]  # the calibration's scenes
-    assert driver.main(["hold", "--list"]) == 0
-    out = capsys.readouterr().out
-    assert "R2-ssf0.06-hold2000x12" in out and out.strip().endswith("k fluid particle-steps/s")
-    assert "12 runs" in out
+    assert [convergence.box(r) for r in (2.0, 2.5, 3.0, 3.5, 4.0)] == [12, 14, 16, 18, 20]  # the calibration's scenes
+    hold = convergence.cases("hold")
+    assert len(hold) == 12 and hold["R2-ssf0.06-hold2000x12"]["hold"] == 2000
+    assert hold["R2-ssf0.06-hold2000x12"]["maxchunks"] == 12 and hold["R2-ssf0.06-hold2000x12"]["tol"] == 0.002
+    assert convergence.most_steps("hold", 2000, 12) == 300 + 1500 + 1500 + 2000 * 12

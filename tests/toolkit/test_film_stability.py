@@ -6,14 +6,13 @@
   and the hole's area within the cell discretisation; fluid inside the wall wets nothing; one broken frame is
   not a breakup unless ``confirm`` = 1;
 * ``pfsph analyze film-stability`` gives the classifier's verdict and refuses bad thresholds;
-* with LAMMPS, at the smoke size of ``calibration/film_stability.py`` (4 x 4 h, T = 0.5 h, mu = 0.03): the film
+* with LAMMPS, at the smoke size of ``pfsph.calibration.film_stability`` (4 x 4 h, T = 0.5 h, mu = 0.03): the film
   at s_sf = 0.01 (110 deg) breaks, the film at s_sf = 0.06 (60 deg, the lowest calibrated angle) stays (about
   2.5 core-s); the deck resumes from a restart file and refuses bad input.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import json
 
 import numpy as np
@@ -31,10 +30,9 @@ L = 8.0
 
 
 def _driver():
-    spec = importlib.util.spec_from_file_location("film_stability_driver", REPO / "calibration" / "film_stability.py")
-    driver = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(driver)
-    return driver
+    from pfsph.calibration import film_stability
+
+    return film_stability
 
 
 def _dump(path, films):
@@ -162,7 +160,7 @@ def test_map_grid_and_the_paper_statement():
     assert {(p["s_sf"], p["thickness"]) for p in grid} == {(s, t) for s in (*s_sf_paper, 0.08, 0.1)
                                                            for t in (0.3, 0.4, 0.5)}
     assert {p["s_sf"]: p["paper"] for p in grid} == {**{s: "broken" for s in s_sf_paper}, 0.08: "-", 0.1: "-"}
-    assert d.SIZES["laptop"]["vars"]["tmax"] == 400 and d.MU == 0.03  # the paper's Fig. 12: mu = 0.03, t = 340
+    assert d.GRIDS["laptop"]["vars"]["tmax"] == 400 and d.MU == 0.03  # the paper's Fig. 12: mu = 0.03, t = 340
 
 
 def test_smoke_film_breaks_at_110_and_stays_at_60_degrees(tmp_path):
@@ -170,7 +168,7 @@ def test_smoke_film_breaks_at_110_and_stays_at_60_degrees(tmp_path):
     d = _driver()
     table = ResultsTable(tmp_path / "smoke.csv")
     frames = tmp_path / "frames.csv"
-    rows = {p["s_sf"]: d.run_one("smoke", p, table, runs=tmp_path / "runs", frames=frames)
+    rows = {p["s_sf"]: d.run_one("smoke", p, table, tmp_path / "runs" / p["name"], frames=frames)
             for p in d.points("smoke")}
     dry, wet = rows[0.01], rows[0.06]
     assert dry["status"] == wet["status"] == "ok"

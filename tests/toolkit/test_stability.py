@@ -244,13 +244,10 @@ def test_stability_map_is_drawn_from_csv_rows(tmp_path):
 
 
 def test_particle_pairing_makes_a_completed_map_point_inaccurate():
-    """calibration/stability_map.py: a completed run within the angle tolerance is inaccurate when more than
+    """pfsph.calibration.stability_map: a completed run within the angle tolerance is inaccurate when more than
     1 % of its fluid particles are paired in a frame, and stays stable below that."""
-    import importlib.util
+    from pfsph.calibration import stability_map as smap
 
-    spec = importlib.util.spec_from_file_location("stability_map", REPO / "calibration" / "stability_map.py")
-    smap = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(smap)
     ok = smap.classify_point([], [CLEAN], 0, 64.0, 0, 0.06, None, paired=0.001)
     assert ok.status == STABLE
     bad = smap.classify_point([], [CLEAN], 0, 64.0, 0, 0.06, None, paired=0.2)

@@ -19,7 +19,9 @@ RESULTS_ROOT = config["results"]
 RUNS = f"{RUNS_ROOT}/inclined"                 # the section-4 campaigns (critical, sliding): one campaign folder
 RESULTS = f"{RESULTS_ROOT}/inclined"
 SIZE = str(config["size"])
-GRID = wf.grid(config, SIZE)                   # unknown size, bad angle, theta0 without s_sf: error here
+# unknown size, bad angle, theta0 without s_sf: error here (a size only calibration campaigns have: no runs)
+CALIBRATION_ONLY = SIZE not in config["sizes"] and any(SIZE in c["sizes"] for c in config["calibration"].values())
+GRID = [] if CALIBRATION_ONLY else wf.grid(config, SIZE)
 
 wildcard_constraints:
     size="[a-z0-9_-]+",

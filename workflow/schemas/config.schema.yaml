@@ -6,7 +6,7 @@ description: >
   (snakemake.utils.validate) before anything runs; pfsph.workflow then checks what a schema cannot
   (a theta0 without a calibrated s_sf, a scene option pfsph scene droplet does not have).
 type: object
-required: [size, runs, results, throughput, campaigns, sizes, prewetted, rough, regime]
+required: [size, runs, results, throughput, campaigns, sizes, prewetted, rough, regime, calibration]
 additionalProperties: false
 properties:
   size: {type: string, pattern: "^[a-z0-9_-]+$", description: "the grid to run (--config size=...)"}
@@ -21,6 +21,28 @@ properties:
       wall: {$ref: "#/$defs/positive"}
       wall_summed: {$ref: "#/$defs/positive"}
       source: {type: string}
+  calibration:
+    description: the calibration campaigns (pfsph.calibration) and the table each size writes
+    type: object
+    additionalProperties:
+      type: object
+      required: [sizes]
+      additionalProperties: false
+      properties:
+        sizes:
+          type: object
+          minProperties: 1
+          additionalProperties:
+            type: object
+            required: [table, runtime, mem_mb]
+            additionalProperties: false
+            properties:
+              table: {type: string, pattern: "^[A-Za-z0-9_./-]+[.]csv$"}
+              extra:
+                type: object
+                additionalProperties: {type: string, pattern: "^[A-Za-z0-9_./-]+[.]csv$"}
+              runtime: {$ref: "#/$defs/positive"}
+              mem_mb: {$ref: "#/$defs/positive"}
   campaigns:
     type: object
     required: [critical, sliding]

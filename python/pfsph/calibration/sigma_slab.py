@@ -1,26 +1,23 @@
-"""Surface tension of a planar slab from the pressure tensor (no curvature, no r_v).
+"""Surface tension of a planar slab from the pressure tensor (no curvature, no r_v): the campaign ``sigma-slab``.
 
-    .venv/bin/python calibration/sigma_slab.py [--only NAME ...]
+    pfsph campaign sigma-slab smoke|laptop
 
-Runs ``inputs/surface_tension_slab.lmp`` (serial, one core) and averages
-sigma = (Lz/2)[P_zz - (P_xx + P_yy)/2] over the second half of the thermo
-output; one row per case to ``results/calibration/sigma_slab.csv`` (skipped if there).
+Each case runs ``inputs/surface_tension_slab.lmp`` (serial, one core) and averages
+sigma = (Lz/2)[P_zz - (P_xx + P_yy)/2] over the second half of the thermo output: one row per case, with
+its cost (``wall_s``), to the size's table of config/config.yaml (laptop: ``results/calibration/sigma_slab.csv``).
+A case is named by its cohesion normalisation, s_ff and what differs from the deck's setup.
 """
 
 from __future__ import annotations
 
-import argparse
-import shutil
-import sys
-
 import numpy as np
 
-from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
-from pfsph.params import VDW_SCALE
+from pfsph.calibration import copy_deck
+from pfsph.campaign import Timer, cores
+from pfsph.params import CALIBRATED, VDW_SCALE
 
-PATHS = CampaignPaths.beside(__file__)
-
-TABLE = ResultsTable(PATHS.results / "sigma_slab.csv")
+SIZES = ("smoke", "laptop")
+DECKS = ("surface_tension_slab.lmp",)
 #: the deck's setup (inputs/surface_tension_slab.lmp defaults): slab width and thickness, vacuum (fcc cells),
 #: seed of the start's velocity noise
 SETUP = {"cells": 11, "vacuum": 8, "seed": 4928}
@@ -42,28 +39,33 @@ CASES = {
     "slab-shared-s0.078-steps16000": ("shared", 0.078, 16000),
     "slab-shared-s0.078-vacuum12": ("shared", 0.078, 4000, {"vacuum": 12}),
 }
+#: CI: a small slab of the calibrated s_ff, briefly, and one other start (proves the chain, not sigma)
+SMOKE = {
+    "slab-shared-s0.078-cells5-steps400": ("shared", CALIBRATED.s_ff, 400, {"cells": 5, "vacuum": 4}),
+    "slab-shared-s0.078-cells5-steps400-seed1": ("shared", CALIBRATED.s_ff, 400, {"cells": 5, "vacuum": 4, "seed": 1}),
+}
 
 
-def case(name: str) -> tuple:
-    """(cohesion, s_ff, steps, setup) of the case ``name``, the setup with the deck's defaults filled in."""
-    cohesion, s, steps, *changes = CASES[name]
-    return cohesion, s, steps, {**SETUP, **(changes[0] if changes else {})}
+def cases(size: str) -> dict:
+    """``{name: setup}``: cohesion, s_ff, steps and the deck's setup with its defaults filled in."""
+    out = {}
+    for name, (cohesion, s, steps, *changes) in (SMOKE if size == "smoke" else CASES).items():
+        out[name] = {"cohesion": cohesion, "s_ff": s, "steps": steps, **SETUP, **(changes[0] if changes else {})}
+    return out
 
 
-def run_case(name: str) -> None:
+def run_case(size: str, name: str, work, table) -> None:
     from pfsph.lammps_log import read_thermo
     from pfsph.run import run_deck
 
-    cohesion, s, steps, setup = case(name)
-    work = PATHS.runs / TABLE.name / name
-    work.mkdir(parents=True, exist_ok=True)
-    deck = work / "surface_tension_slab.lmp"
-    shutil.copyfile(PATHS.inputs / "surface_tension_slab.lmp", deck)
-    row = {"name": name, "cohesion": cohesion, "s_ff": s, "steps": steps, "cores": cores()}
+    c = cases(size)[name]
+    setup = {k: c[k] for k in SETUP}
+    deck = copy_deck("surface_tension_slab.lmp", work)
+    row = {"name": name, "cohesion": c["cohesion"], "s_ff": c["s_ff"], "steps": c["steps"], "cores": cores()}
     with Timer() as t:
         try:
-            run_deck(deck, work, variables={"s": s, "cohesion": cohesion, "steps": steps, "scale": VDW_SCALE,
-                                            **setup})
+            run_deck(deck, work, variables={"s": c["s_ff"], "cohesion": c["cohesion"], "steps": c["steps"],
+                                            "scale": VDW_SCALE, **setup})
             row["status"] = "ok"
         except Exception as exc:
             row["status"] = f"failed: {exc}"
@@ -77,19 +79,5 @@ def run_case(name: str) -> None:
                    pxx=float(np.mean(th["Pxx"][half:])), pyy=float(np.mean(th["Pyy"][half:])),
                    pzz=float(np.mean(th["Pzz"][half:])), lz=float(th["Lz"][0]), frames=int(len(sig)))
     row.update(setup)
-    TABLE.append(row)
+    table.append(row)
     print(name, {k: row.get(k) for k in ("sigma", "sigma_std", "wall_s", "status")}, flush=True)
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--only", nargs="*")
-    args = p.parse_args(argv)
-    for name in args.only or CASES:
-        if not TABLE.done(name):
-            run_case(name)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,7 +1,7 @@
 """The film-stability map (paper section 5, Fig. 12 as a measured map): films on prewetted flat walls.
 
-    .venv/bin/python calibration/film_stability.py SIZE [--only NAME ...] [--list] [--figures]
-    pfsph campaign run film-stability SIZE [--list]
+    pfsph campaign film-map smoke|laptop
+    python -m pfsph.calibration figures film-map SIZE
 
 Every point is one run of ``inputs/film_stability.lmp``: a flat 1 h wall of ``box`` x ``box`` h
 covered by a lattice film of mass-equivalent thickness T (``pfsph.scene.prewet``, its default
@@ -17,7 +17,7 @@ The grid: s_sf in {0.01, 0.035, 0.06} (the calibrated 110, 80 and 60 deg,
 the constant-density wall lets fluid into its top layer (docs/calibration.md section 4.4: the
 ``leak_*`` columns), times T in {0.3, 0.4, 0.5} h (the paper's 0.3-0.5 h; 0.3 h is also the value
 ``results/films/trailing_films.csv`` recommends; run in the order 0.3, 0.5, 0.4), and at the laptop size the
-boundary points again with seed 8 (``SIZES["laptop"]["repeat"]``).  ``paper`` is the
+boundary points again with seed 8 (``GRIDS["laptop"]["repeat"]``).  ``paper`` is the
 paper's statement for the angle: broken for theta0 >= 60 deg; the paper's stable 25-40 deg have no
 calibrated s_sf.
 
@@ -25,36 +25,34 @@ Sizes: ``smoke`` (box 4 h, T = 0.5 h, s_sf 0.01 and 0.06, 800 free steps: about 
 ``tests/toolkit/test_film_stability.py``) and ``laptop`` (box 12 h, the whole grid, up to t = 400).  Rows go to
 ``results/films/film_stability_<SIZE>.csv`` with ``wall_s`` and ``core_s`` (CPU seconds of LAMMPS) per
 run, and the frames of every run (covered fraction, patches, largest hole, highest fluid) to
-``results/films/film_stability_<SIZE>_frames.csv``; runs already in the table are not run again, a run
-killed mid-way resumes from its last restart file (``wall_s``, ``core_s``: the attempts that finished, from
-the run folder's ``cost.json``), and a run whose LAMMPS part finished is only measured again.  Run
-folders: ``runs/films/<SIZE>/<name>/`` (not committed).  ``--figures`` draws
-``results/films/figures/film_stability_<SIZE>.png`` from the tables.
+``results/films/film_stability_<SIZE>_frames.csv`` (the extra table ``frames``); a run killed mid-way
+resumes from its last restart file (``wall_s``, ``core_s``: every attempt, from the run folder's
+``cost.json``), and a run whose LAMMPS part finished is only measured again.  ``python -m pfsph.calibration
+figures film-map SIZE`` draws ``results/films/figures/film_stability_<SIZE>.png`` from the tables.
 """
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import re
 import resource
 import shutil
-import sys
 from pathlib import Path
 
 from pfsph import params
-from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
+from pfsph.calibration import copy_deck, inputs_var
+from pfsph.campaign import ResultsTable, Timer, cores
 from pfsph.errors import UsageError
 
-ROOT = CampaignPaths.beside(__file__).root
-PATHS = CampaignPaths(root=ROOT, name="films")  # results/films/; runs under runs/films/
 DECK = "film_stability.lmp"
+DECKS = (DECK,)
+EXTRA = ("frames",)
 MU, G, SEED = 0.03, 0.0, 7
 WALL_THICKNESS = 1.0
 #: the s_sf of the paper's 110, 80 and 60 degrees in the calibrated set
 PAPER_ANGLES_S_SF = tuple(sorted(params.S_SF_FOR_PAPER_THETA.values()))
-SIZES = {
+GRIDS = {
     "smoke": {"box": 4.0, "lz": 6.0, "s_sf": (0.01, 0.06), "thickness": (0.5,),
               "vars": {"relax": 400, "damp": 1.0, "steps": 800, "tmax": 0, "every": 50, "restart_every": 400}},
     "laptop": {"box": 12.0, "lz": 8.0, "s_sf": (*PAPER_ANGLES_S_SF, 0.08, 0.10), "thickness": (0.3, 0.5, 0.4),
@@ -64,6 +62,7 @@ SIZES = {
                # verdicts and breakup times move with the start
                "repeat": {"seed": 8, "s_sf": PAPER_ANGLES_S_SF, "thickness": (0.4, 0.5)}},
 }
+SIZES = tuple(GRIDS)
 #: the paper's angle of each calibrated s_sf (the inverse of pfsph.params.S_SF_FOR_PAPER_THETA)
 THETA_OF = {s: theta for theta, s in params.S_SF_FOR_PAPER_THETA.items()}
 #: the frame columns of the frames table
@@ -79,9 +78,9 @@ def paper_verdict(s_sf: float) -> str:
 
 def points(size: str) -> list:
     """The runs of ``size``, in the order they are run."""
-    if size not in SIZES:
-        raise UsageError(f"unknown size {size!r}: choose one of {', '.join(SIZES)}")
-    spec = SIZES[size]
+    if size not in GRIDS:
+        raise UsageError(f"unknown size {size!r}: choose one of {', '.join(GRIDS)}")
+    spec = GRIDS[size]
     out = [{"name": f"ssf{s:g}_T{t:g}", "s_sf": s, "thickness": t, "theta0": THETA_OF.get(s, ""),
             "paper": paper_verdict(s), "seed": SEED} for t in spec["thickness"] for s in spec["s_sf"]]
     rep = spec.get("repeat")
@@ -144,33 +143,46 @@ def read_frames(path: Path) -> list:
         return list(csv.DictReader(fh))
 
 
-def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, frames: Path | None = None,
-            timeout: float = 7200) -> dict:
-    """Run (or resume), classify and tabulate the point ``p`` of ``size``; returns its row.
+def cases(size: str) -> dict:
+    """``{name: point}``: s_sf, film thickness, seed, the box and the deck variables of every run."""
+    spec = GRIDS[size]
+    return {p["name"]: {**p, "box": spec["box"], "lz": spec["lz"], "mu": MU, "g": G, **spec["vars"]}
+            for p in points(size)}
 
-    ``runs``: the folder of the run folders (default ``runs/films/<size>/`` of the checkout); ``frames``: the
-    frames table (CSV, :func:`write_frames`; default none).
+
+def run_case(size: str, name: str, work: Path, table: ResultsTable) -> None:
+    point = next(p for p in points(size) if p["name"] == name)
+    run_one(size, point, table, work, frames=work / "frames.csv")
+
+
+def run_one(size: str, p: dict, table: ResultsTable, work: Path, frames: Path | None = None,
+            timeout: float = 7200) -> dict:
+    """Run (or resume) in ``work``, classify and tabulate the point ``p`` of ``size``; returns its row.
+
+    ``frames``: the frames table (CSV, :func:`write_frames`; default none).
     """
     from pfsph.analysis.film_stability import analyze_run
     from pfsph.dumpio import data_atom_count
     from pfsph.lammps_log import last_step_time
     from pfsph.run import LammpsRunError, run_deck
 
-    spec = SIZES[size]
-    work = (ROOT / "runs" / "films" / size if runs is None else Path(runs)) / p["name"]
+    spec = GRIDS[size]
+    work = Path(work)
     data = work / "film.data"
     logs = list(work.glob("log*.lammps")) if work.is_dir() else []
     finished = data.is_file() and any("FILM DONE at step" in q.read_text(errors="replace") for q in logs)
     restarts = sorted(work.glob("film.*.restart"), key=_restart_step) if work.is_dir() else []
     if not finished and (not restarts or not data.is_file()):  # a fresh start
-        if work.is_dir():
-            shutil.rmtree(work)
+        for old in (work.glob("film*") if work.is_dir() else ()):
+            shutil.rmtree(old) if old.is_dir() else old.unlink()
+        for old in ("cost.json", *(q.name for q in logs)):
+            (work / old).unlink(missing_ok=True)
         data = make_scene(work, spec["box"], spec["lz"], p["thickness"], seed=p.get("seed", SEED))
         restarts = []
     deck = work / DECK  # a snapshot: LAMMPS re-reads the deck at every jump
     if not deck.is_file():
-        shutil.copyfile(PATHS.inputs / DECK, deck)
-    variables = {**spec["vars"], "data": data.name, "s_sf": p["s_sf"], "mu": MU, "g": G,
+        copy_deck(DECK, work)
+    variables = {**spec["vars"], **inputs_var(DECK), "data": data.name, "s_sf": p["s_sf"], "mu": MU, "g": G,
                  "seed": p.get("seed", SEED) + 1, "prefix": "film"}
     resumed = None
     log_name = "log.lammps"
@@ -236,62 +248,23 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, f
     return row
 
 
-def _frames_table(size: str) -> Path:
-    return PATHS.results / f"film_stability_{size}_frames.csv"
-
-
-def figures(size: str) -> Path:
-    """Draw ``results/films/figures/film_stability_<size>.png`` from the tables; returns its path."""
+def figures(table: Path, size: str, folder: Path, frames_table: Path) -> Path:
+    """Draw ``<folder>/film_stability_<size>.png`` from the size's ``table`` and its ``frames_table``; returns
+    its path."""
     import matplotlib
 
     matplotlib.use("Agg")
     from pfsph.figures import plot_film_stability
 
-    table = PATHS.results / f"film_stability_{size}.csv"
-    if not table.is_file():
+    if not Path(table).is_file():
         raise UsageError(f"no table {table}: run the size first")
     # the map of the first seed; the repeats with another seed are compared in docs/films_roughness.md
     rows = [r for r in ResultsTable(table).rows() if r.get("status") == "ok" and str(r.get("seed", SEED)) == str(SEED)]
     names = {r["name"] for r in rows}
-    frames = [f for f in read_frames(_frames_table(size)) if f.get("run") in names]
-    PATHS.figures.mkdir(parents=True, exist_ok=True)
-    out = PATHS.figures / f"film_stability_{size}.png"
-    fig = plot_film_stability(rows, frames, title=f"films on a flat wall, mu = {MU:g}, box {SIZES[size]['box']:g} h "
+    frames = [f for f in read_frames(frames_table) if f.get("run") in names]
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    out = Path(folder) / f"film_stability_{size}.png"
+    fig = plot_film_stability(rows, frames, title=f"films on a flat wall, mu = {MU:g}, box {GRIDS[size]['box']:g} h "
                                                    f"({size}, seed {SEED})")
     fig.savefig(out, dpi=130)
     return out
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("size", choices=sorted(SIZES), help="the grid (smoke, laptop)")
-    p.add_argument("--only", nargs="*", help="run names to run")
-    p.add_argument("--list", action="store_true", help="list the runs, run nothing")
-    p.add_argument("--figures", action="store_true", help="draw the figure from the tables, run nothing")
-    args = p.parse_args(argv)
-    if args.figures:
-        print(figures(args.size))
-        return 0
-    table = ResultsTable(PATHS.results / f"film_stability_{args.size}.csv")
-    grid = points(args.size)
-    if args.list:
-        for q in grid:
-            print(f"{q['name']:<16} s_sf={q['s_sf']:<5g} T={q['thickness']:g} h theta0={q['theta0'] or '-'} "
-                  f"paper={q['paper']}{'  done' if table.done(q['name']) else ''}")
-        print(f"{len(grid)} runs, box {SIZES[args.size]['box']:g} h, {SIZES[args.size]['vars']}")
-        return 0
-    unknown = sorted(set(args.only or ()) - {q["name"] for q in grid})
-    if unknown:
-        raise SystemExit(f"error: no run {', '.join(unknown)} in size {args.size}")
-    for q in grid:
-        if (args.only and q["name"] not in args.only) or table.done(q["name"]):
-            continue
-        row = run_one(args.size, q, table, frames=_frames_table(args.size))
-        print(q["name"], {k: row.get(k) for k in ("status", "verdict", "breakup_after", "covered_min", "covered_last",
-                                                  "n_patches_last", "leak_max", "time_end", "wall_s", "core_s")},
-              flush=True)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,11 +1,11 @@
 """The stability map (docs/stability.md): small sessile drops run over the knobs that make SPH fail.
 
-    .venv/bin/python calibration/stability_map.py SIZE [--only NAME ...] [--list]
-    pfsph campaign run stability-map SIZE [--list]
+    pfsph campaign stability-map smoke|laptop
+    python -m pfsph.calibration figures stability-map SIZE
 
 Every point is one run of ``inputs/sessile_drop.lmp`` with its checks on (fix pfsph/check, the deck's
 default): a lattice drop of radius R (1.5 h unless the point varies R) on a 1 h wall of (4R + 4) x (4R + 4)
-h (``calibration/contact_angle.py``'s ``make_scene``), the calibrated set, landed at one s_sf (0.06 unless
+h (:func:`pfsph.calibration.contact_angle.make_scene`), the calibrated set, landed at one s_sf (0.06 unless
 the point varies it) and held one chunk.  The last stage's dump is measured (``analyze_stage``: cap angle,
 fluid below the top of the wall), and the run is classified with :func:`pfsph.stability.classify_run`
 against the stated tolerances (:data:`TOLERANCES`, also written on every row):
@@ -33,40 +33,33 @@ The planes and lines (:func:`points`):
 * ``mu``, ``R``, ``S``, ``cohesion``: lines in the viscosity, the drop radius in h, the vdW scale S
   (``S_ratio`` = S / 16.9975) and the normalisation of eq. 15 (``cohesion_each`` 0: shared, 1: each).
 
-``--figures`` draws the map of each plane and the lines (:data:`FIGURES`, with ``pfsph plot stability``) into
+``python -m pfsph.calibration figures stability-map SIZE`` draws the map of each plane and the lines (:data:`FIGURES`, with ``pfsph plot stability``) into
 ``results/stability/figures/<figure>_<SIZE>.png``; a line's figure plots its knob against ``last_step`` (the last
 thermo step: how far a failed run got; -1: no thermo row) with the baseline point ``dt-f1-ac1``.
 
 Sizes: ``smoke`` (two points, f = 1 and f = 8 without the acoustic limit, short stages: about 30 s; used by
 ``tests/campaigns/test_stability_map.py``) and ``laptop`` (all planes and lines, 56 runs).  Rows go to
-``results/stability/map_<SIZE>.csv`` with ``wall_s`` and ``core_s`` (CPU seconds of LAMMPS) per run; runs
-already in the table are not run again.  Run folders: ``runs/stability/<SIZE>/<name>/`` (not committed).
+``results/stability/map_<SIZE>.csv`` with ``wall_s`` and ``core_s`` (CPU seconds of LAMMPS) per run.
 """
 
 from __future__ import annotations
 
-import argparse
 import math
 import re
 import resource
-import shutil
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # contact_angle.py beside this driver
+from pfsph import params
+from pfsph.calibration import copy_deck, inputs_var
+from pfsph.calibration.contact_angle import analyze_stage, make_scene
+from pfsph.campaign import ResultsTable, Timer, cores
+from pfsph.dumpio import data_atom_count
+from pfsph.errors import UsageError
+from pfsph.lammps_log import scan_log, scan_log_text
+from pfsph.run import LammpsRunError
+from pfsph.stability import DECK_WARNINGS, FAILED, INACCURATE, STABLE, Verdict, classify_run
 
-from contact_angle import analyze_stage, make_scene  # noqa: E402
-
-from pfsph import params  # noqa: E402
-from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores  # noqa: E402
-from pfsph.dumpio import data_atom_count  # noqa: E402
-from pfsph.errors import UsageError  # noqa: E402
-from pfsph.run import LammpsRunError  # noqa: E402
-from pfsph.lammps_log import scan_log, scan_log_text  # noqa: E402
-from pfsph.stability import DECK_WARNINGS, FAILED, INACCURATE, STABLE, Verdict, classify_run  # noqa: E402
-
-ROOT = CampaignPaths.beside(__file__).root
-PATHS = CampaignPaths(root=ROOT, name="stability")  # results/stability/; runs under runs/stability/
+DECKS = ("sessile_drop.lmp",)
 #: the calibrated model (s_ff for sigma = 0.25, g for Bo = 1) on a constant 1 h wall
 MODEL = {"wall": "constant", "s": params.CALIBRATED.s_ff, "sigma": params.CALIBRATED.sigma, "mu": 1.0,
          "cohesion": "shared", "scale": params.VDW_SCALE}
@@ -78,11 +71,12 @@ BASE = {"R": 1.5, "s_sf": 0.06}
 #: leak_depth [h] below the top wall atom in any frame of the stage's dump (fix pfsph/check's default leak depth:
 #: resting fluid reaches 0.12 h into the hollows of the top layer, docs/stability.md), at most leak_tol of them
 TOLERANCES = {"theta_tol": 10.0, "leak_depth": 0.2, "leak_tol": 0, "pair_fraction": 0.5, "paired_tol": 0.01}
-SIZES = {
+GRIDS = {
     "smoke": {"vars": {"eq": 100, "ramp": 1000, "settle": 1000, "hold": 500, "maxchunks": 1, "every": 100}},
     "laptop": {"vars": {"eq": 100, "ramp": 1000, "settle": 1000, "hold": 1000, "maxchunks": 1, "every": 100}},
 }
 WALL_THICKNESS = 1.0
+SIZES = tuple(GRIDS)
 
 
 def box(radius: float) -> float:
@@ -115,8 +109,8 @@ def dt_point(f: float, acoustic: int) -> dict:
 
 def points(size: str) -> list:
     """The runs of ``size``, in the order they are run."""
-    if size not in SIZES:
-        raise UsageError(f"unknown size {size!r}: choose one of {', '.join(SIZES)}")
+    if size not in GRIDS:
+        raise UsageError(f"unknown size {size!r}: choose one of {', '.join(GRIDS)}")
     if size == "smoke":
         return [dt_point(1.0, 1), dt_point(8.0, 0)]
     out = [dt_point(f, a) for a in (1, 0, 2) for f in (1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0)]
@@ -131,7 +125,7 @@ def points(size: str) -> list:
 
 
 def steps(size: str) -> int:
-    v = SIZES[size]["vars"]
+    v = GRIDS[size]["vars"]
     return int(v["eq"] + v["ramp"] + v["settle"] + v["hold"] * v["maxchunks"])
 
 
@@ -228,29 +222,33 @@ def _cpu_children() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, redo: bool = False) -> dict:
-    """Run, measure and classify the point ``p`` of ``size``, append its row to ``table`` and return it.
+def cases(size: str) -> dict:
+    """``{name: point}``: the map's coordinates and the deck variables of every run."""
+    return {p["name"]: p for p in points(size)}
 
-    ``runs``: the folder of the run folders (default ``runs/stability/<size>/`` of the checkout).
-    ``redo``: the row replaces the table's row of the same name.
-    """
+
+def run_case(size: str, name: str, work: Path, table: ResultsTable) -> None:
+    run_one(size, cases(size)[name], table, work)
+
+
+def run_one(size: str, p: dict, table: ResultsTable, work: Path) -> dict:
+    """Run, measure and classify the point ``p`` of ``size`` in ``work``, append its row to ``table`` and
+    return it."""
     from pfsph.run import run_deck
 
     name = p["name"]
-    work = (ROOT / "runs" / "stability" / size if runs is None else Path(runs)) / name
     data = make_scene(work, p["R"], box(p["R"]), WALL_THICKNESS)
-    variables = {**SIZES[size]["vars"], "data": data.name, "slist": f"{p['s_sf']:g}",
+    variables = {**GRIDS[size]["vars"], "data": data.name, "slist": f"{p['s_sf']:g}",
                  **{k: p[k] for k in ("wall", "s", "sigma", "mu", "cohesion", "cv", "ca", "cmu", "cs", "dtmax")},
                  "scale": f"{p['scale']:.10g}"}
-    deck = work / "sessile_drop.lmp"  # a snapshot: LAMMPS re-reads the deck at every jump
-    shutil.copyfile(PATHS.inputs / "sessile_drop.lmp", deck)
+    deck = copy_deck("sessile_drop.lmp", work)
     log = work / "log.lammps"
     log.unlink(missing_ok=True)
     exit_code, output = 0, ""
     cpu0 = _cpu_children()
     with Timer() as t:
         try:
-            output = run_deck(deck, work, variables=variables, timeout=900).output
+            output = run_deck(deck, work, variables={**variables, **inputs_var("sessile_drop.lmp")}, timeout=900).output
         except LammpsRunError as exc:
             exit_code, output = 1, str(exc)
     core_s = _cpu_children() - cpu0
@@ -283,7 +281,7 @@ def run_one(size: str, p: dict, table: ResultsTable, runs: Path | None = None, r
         who = "classifier"
     row.update({"last_step": -1 if verdict.last_step is None else verdict.last_step, "wall_s": t.seconds,
                 "core_s": core_s, "cores": cores(), **verdict.row(), "detected_by": who, "run_time_message": message})
-    table.append(row, replace=redo)
+    table.append(row)
     return row
 
 
@@ -300,68 +298,25 @@ FIGURES = (
 )
 
 
-def figures(size: str) -> list:
-    """Draw the figures of ``size`` from its table with ``pfsph plot stability``; returns the files written."""
-    from pfsph import cli
+def figures(table: Path, size: str, folder: Path) -> list:
+    """Draw the figures of ``size`` from its ``table`` into ``folder`` with ``pfsph plot stability``; returns
+    the files written."""
+    import subprocess
+    import sys
 
-    table = PATHS.results / f"map_{size}.csv"
-    if not table.is_file():
+    if not Path(table).is_file():
         raise UsageError(f"no table {table}: run the size first")
     have = {r["plane"] for r in ResultsTable(table).rows()}
-    PATHS.figures.mkdir(parents=True, exist_ok=True)
+    Path(folder).mkdir(parents=True, exist_ok=True)
     written = []
     for stem, x, y, where, logx, title in FIGURES:
         if where[0].split("=", 1)[1] not in have:
             continue
-        out = PATHS.figures / f"{stem}_{size}.png"
+        out = Path(folder) / f"{stem}_{size}.png"
         cmd = ["plot", "stability", str(table), "--x", x, "--y", y, "--out", str(out), "--title", title]
         cmd += [a for w in where for a in ("--where", w)] + (["--logx"] if logx else [])
-        if cli.main(cmd) != 0:  # `pfsph plot stability ...`
-            raise UsageError(f"pfsph {' '.join(cmd)} failed")
+        done = subprocess.run([str(Path(sys.executable).with_name("pfsph")), *cmd], capture_output=True, text=True)
+        if done.returncode != 0:
+            raise UsageError(f"pfsph {' '.join(cmd)} failed: {done.stderr.strip()[-500:]}")
         written.append(out)
     return written
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("size", choices=sorted(SIZES), help="the grid (smoke, laptop)")
-    p.add_argument("--only", nargs="*", help="run names, or planes (dt, wall, mu, R, S, cohesion), to run")
-    p.add_argument("--list", action="store_true", help="list the runs, run nothing")
-    p.add_argument("--redo", action="store_true",
-                   help="run the --only runs again even where the table has them, and replace their rows")
-    p.add_argument("--figures", action="store_true",
-                   help="draw the map and the lines from the table into results/stability/figures/, run nothing")
-    args = p.parse_args(argv)
-    if args.figures:
-        for out in figures(args.size):
-            print(out)
-        return 0
-    table = ResultsTable(PATHS.results / f"map_{args.size}.csv")
-    grid = points(args.size)
-    if args.list:
-        for q in grid:
-            print(f"{q['name']:<24} {q['plane']:<9} R={q['R']:g} s_sf={q['s_sf']:g} wall={q['wall']} mu={q['mu']:g} "
-                  f"cv={q['cv']:g} cs={q['cs']:g} dtmax={q['dtmax']:g} S={q['S_ratio']:g} {q['cohesion']}"
-                  f"{'  done' if table.done(q['name']) else ''}")
-        print(f"{len(grid)} runs of {steps(args.size)} steps")
-        return 0
-    known = {q["name"] for q in grid} | {q["plane"] for q in grid}
-    unknown = sorted(set(args.only or ()) - known)
-    if unknown:
-        raise SystemExit(f"error: no run or plane {', '.join(unknown)} in size {args.size}: "
-                         f"choose from {', '.join(sorted(known))}")
-    for q in grid:
-        if args.only and q["name"] not in args.only and q["plane"] not in args.only:
-            continue
-        if table.done(q["name"]) and not (args.redo and args.only):
-            continue
-        row = run_one(args.size, q, table, redo=args.redo)
-        print(q["name"], {k: row.get(k) for k in ("theta_cap", "leak_max", "leak_deep", "last_step", "wall_s", "core_s",
-                                                  "stability", "detected_by")}, flush=True)
-        if row["stability"] != STABLE:
-            print(f"  {row['stability']}: {row['stability_reason'][:300]}", flush=True)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,35 +1,32 @@
-"""Static contact angles of sessile drops (paper section 3.2, Figs. 3-5): theta0(s_sf).
+"""Static contact angles of sessile drops (paper section 3.2, Figs. 3-5): theta0(s_sf), the campaign ``contact-angle``.
 
-    .venv/bin/python calibration/contact_angle.py [--only NAME ...] [--list]
+    pfsph campaign contact-angle smoke|laptop
 
-For each case of ``CASES``: make the scene with the toolkit's command line
-(``pfsph scene droplet ... --placement lattice``), run ``inputs/sessile_drop.lmp``
-(serial, one core) through its s_sf list, and measure every stage's dump with
-:class:`pfsph.analysis.contact_angle.ContactAngle` (cap fit and the paper's
-four cross-sections) over the second half of the stage.  The drift of the
-cap angle between the first and the last quarter of the stage tells whether it
-was stationary.  Fluid particles below the top wall layer are counted in every
-frame (leaks).  One row per (case, s_sf) goes to ``results/calibration/contact_angle.csv``;
-cases already there are skipped.
+For each case: make the scene with the toolkit's command line (``pfsph scene droplet ... --placement
+lattice``), run ``inputs/sessile_drop.lmp`` (serial, one core) through its s_sf list, and measure every
+stage's dump with :class:`pfsph.analysis.contact_angle.ContactAngle` (cap fit and the paper's four
+cross-sections) over the second half of the stage.  The drift of the cap angle between the first and the
+last quarter of the stage tells whether it was stationary.  Fluid particles below the top wall layer are
+counted in every frame (leaks).  One row per (case, s_sf), named ``<case>@<s_sf>``, goes to the size's
+table (laptop: ``results/calibration/contact_angle.csv``).  ``calibration.low_angles`` runs its cases
+through :func:`run_stages` too.
 """
 
 from __future__ import annotations
 
-import argparse
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
+from pfsph.calibration import copy_deck, inputs_var
+from pfsph.campaign import ResultsTable, Timer, cores
 from pfsph.dumpio import data_atom_count
 from pfsph.params import CALIBRATED, NUMBER_DENSITY, PAPER_LITERAL
 
-PATHS = CampaignPaths.beside(__file__)
-
-TABLE = ResultsTable(PATHS.results / "contact_angle.csv")
+SIZES = ("smoke", "laptop")
+DECKS = ("sessile_drop.lmp",)
 DOWN = "0.05 0.04 0.03 0.02 0.01 0.005 0.001"
 UP = "0.001 0.005 0.01 0.02 0.03 0.04 0.05"
 
@@ -130,6 +127,13 @@ CASES = {
     "R2-const-t2-down-sff0.078": ((2.0, 12.0, 2.0), {"wall": "constant", "slist": "0.08 0.05 0.03", **CALIBRATED_VARS,
                                                      }),
 }
+#: CI: a small drop through two stages, briefly (proves the chain, not theta0): landed as the stability map's
+#: smoke points land, then one chunk per stage
+SMOKE_STAGES = {"eq": 100, "ramp": 1000, "settle": 1000, "hold": 300, "maxchunks": 1}
+SMOKE = {
+    "R1.5-const-t1-up-smoke": ((1.5, 8.0, 1.0), {"wall": "constant", "slist": "0.03 0.06", **SMOKE_STAGES,
+                                               **CALIBRATED_VARS}),
+}
 DEFAULTS = {"s": 0.05, "sigma": 0.32, "eq": 300, "ramp": 1500, "settle": 1500, "hold": 1500, "maxchunks": 1, "tol": 0.005, "every": 100,
             "mu": 1.0}
 
@@ -211,14 +215,29 @@ def analyze_stage(dump: Path) -> dict:
     return out
 
 
-def run_case(name: str, spec=None, table: ResultsTable = TABLE) -> None:
-    """Run case ``name`` (``spec``: its (scene, variables), default ``CASES[name]``) and append a row per stage."""
+def setup(spec) -> dict:
+    """The setup of a case spec ``((R, box, wall thickness), deck variables)``: the scene and every deck
+    variable, the deck's defaults filled in."""
+    (radius, box, thickness), extra = spec
+    return {"R": radius, "box": box, "wall_thickness": thickness, **DEFAULTS, **extra}
+
+
+def cases(size: str) -> dict:
+    return {name: setup(spec) for name, spec in (SMOKE if size == "smoke" else CASES).items()}
+
+
+def run_case(size: str, name: str, work: Path, table: ResultsTable) -> None:
+    """Run case ``name`` of ``size`` in ``work``: a row per stage."""
+    run_stages(name, (SMOKE if size == "smoke" else CASES)[name], work, table)
+
+
+def run_stages(name: str, spec, work: Path, table: ResultsTable) -> None:
+    """Run the case ``spec`` (its (scene, variables)) in ``work`` and append a row per stage."""
     from pfsph.run import run_deck
 
-    (radius, box, thickness), extra = CASES[name] if spec is None else spec
+    (radius, box, thickness), extra = spec
     variables = dict(DEFAULTS)
     variables.update(extra)
-    work = PATHS.runs / table.name / name
     wall_density = variables.pop("wall_density", None)
     wall_mass = variables.pop("wall_mass", None)
     wall_placement = variables.pop("wall_placement", None)
@@ -226,11 +245,10 @@ def run_case(name: str, spec=None, table: ResultsTable = TABLE) -> None:
     variables["data"] = data.name
     stages = variables["slist"].split()
     steps_run = None
-    deck = work / "sessile_drop.lmp"  # a snapshot: LAMMPS re-reads the deck at every jump
-    shutil.copyfile(PATHS.inputs / "sessile_drop.lmp", deck)
+    deck = copy_deck("sessile_drop.lmp", work)
     with Timer() as t:
         try:
-            run = run_deck(deck, work, variables=variables)
+            run = run_deck(deck, work, variables={**variables, **inputs_var("sessile_drop.lmp")})
             status = "ok"
             log = run.output
         except Exception as exc:
@@ -267,24 +285,3 @@ def run_case(name: str, spec=None, table: ResultsTable = TABLE) -> None:
         table.append(row)
         print(row["name"], {k: row.get(k) for k in ("theta_cap", "theta_sec", "drift_cap", "leak_max", "status")},
               flush=True)
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--only", nargs="*", help="case names to run (default: all)")
-    p.add_argument("--list", action="store_true")
-    args = p.parse_args(argv)
-    have = {row["case"] for row in TABLE.rows()}
-    if args.list:
-        for k, v in CASES.items():
-            print(k, v, "done" if k in have else "")
-        return 0
-    for name in args.only or CASES:
-        if name in have or TABLE.done(name):
-            continue
-        run_case(name)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

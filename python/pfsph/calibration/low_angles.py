@@ -1,6 +1,6 @@
 """Do the paper's 40 and 25 degree angles exist in the calibrated model without fluid inside the wall?
 
-    .venv/bin/python calibration/low_angles.py [--only NAME ...] [--list]
+    pfsph campaign low-angles smoke|laptop
 
 The paper's prewetted runs (section 5) use theta0 = 25 and 40 deg.  With the calibrated model
 (s_ff = 0.078, ``constant wall 39.2``) the plain lattice wall lets fluid into the hollows of its top
@@ -21,24 +21,18 @@ in every frame:
   s_ff = 0.05 and its slab sigma, and the calibrated s_ff): the hypothesis that the paper's low
   angles come from a wall that takes fluid in, quantified by the leak counts at each angle.
 
-One row per (case, s_sf) goes to ``results/calibration/low_angles.csv`` (cases there are skipped),
-measured as in ``calibration/contact_angle.py`` (cap fit and the paper's four sections over the
+One row per (case, s_sf) goes to the size's table (laptop: ``results/calibration/low_angles.csv``),
+measured as in :mod:`pfsph.calibration.contact_angle` (cap fit and the paper's four sections over the
 second half of each stage, drift first to last quarter, leaks).
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
-from pathlib import Path
+from pfsph.calibration import contact_angle as ca
+from pfsph.params import NUMBER_DENSITY, PAPER_LITERAL
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-import contact_angle as ca  # noqa: E402  (the stage runner and the measurement of the contact-angle table)
-from pfsph.campaign import ResultsTable  # noqa: E402
-from pfsph.params import NUMBER_DENSITY, PAPER_LITERAL  # noqa: E402
-
-TABLE = ResultsTable(ca.PATHS.results / "low_angles.csv")
+SIZES = ("smoke", "laptop")
+DECKS = ca.DECKS
 
 HELD = {**ca.STATIONARY, **ca.CALIBRATED_VARS}
 FINE = {"wall_density": 2 * NUMBER_DENSITY, "wall_mass": 0.5}
@@ -77,58 +71,18 @@ CASES = {
 }
 
 
-def relabel_films() -> int:
-    """Rows of stages whose measurement failed because the drop had spread into a film: measured again
-    (leaks, height) and labelled ``film`` with theta_cap = 0, as ``contact_angle.run_case`` now does."""
-    import csv
-
-    rows = TABLE.rows()
-    changed = 0
-    for row in rows:
-        if not str(row.get("status", "")).startswith("analysis failed"):
-            continue
-        dump = ca.PATHS.runs / TABLE.name / row["case"] / f"sessile.s{row['name'].split('@')[1]}.dump"
-        try:
-            ca.analyze_stage(dump)
-        except ca.FilmError as exc:
-            row.update({k: str(v) for k, v in exc.measured.items()}, theta_cap="0.0", status=f"film: {exc}")
-            changed += 1
-        except Exception:
-            pass
-    if changed:
-        fields = list(dict.fromkeys(k for row in rows for k in row))
-        tmp = TABLE.path.with_suffix(".tmp")
-        with open(tmp, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=fields)
-            w.writeheader()
-            w.writerows(rows)
-        tmp.replace(TABLE.path)
-    return changed
+#: CI: the fine wall and the repulsive wall, a small drop through two stages, briefly (the chain, not the angle)
+SMOKE = {
+    "R1.5-fine-up-smoke": ((1.5, 8.0, 1.0), {"wall": "constant", "slist": "0.03 0.04", **FINE, **ca.CALIBRATED_VARS,
+                                            **ca.SMOKE_STAGES}),
+    "R1.5-rep10-up-smoke": ((1.5, 8.0, 1.0), {"wall": "constant", "slist": "0.06 0.08", **REP, **ca.CALIBRATED_VARS,
+                                             **ca.SMOKE_STAGES}),
+}
 
 
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--only", nargs="*", help="case names to run (default: all)")
-    p.add_argument("--list", action="store_true")
-    p.add_argument("--relabel-films", action="store_true",
-                   help="measure again the rows whose analysis failed and label those that are films")
-    args = p.parse_args(argv)
-    if args.relabel_films:
-        print(f"{relabel_films()} rows relabelled as films")
-        return 0
-    have = {row["case"] for row in TABLE.rows()}
-    if args.list:
-        for k, v in CASES.items():
-            print(k, v, "done" if k in have else "")
-        return 0
-    for name in args.only or CASES:
-        if name not in CASES:
-            raise SystemExit(f"error: unknown case {name!r}; --list shows them")
-        if name in have:
-            continue
-        ca.run_case(name, CASES[name], table=TABLE)
-    return 0
+def cases(size: str) -> dict:
+    return {name: ca.setup(spec) for name, spec in (SMOKE if size == "smoke" else CASES).items()}
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def run_case(size: str, name: str, work, table) -> None:
+    ca.run_stages(name, (SMOKE if size == "smoke" else CASES)[name], work, table)

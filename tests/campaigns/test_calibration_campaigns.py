@@ -1,0 +1,191 @@
+"""The calibration campaigns on Snakemake (pfsph.calibration, workflow/rules/calibration.smk, config/config.yaml).
+
+* the config and the package agree: every campaign, its sizes, the tables and extra tables of each size;
+  a case's name is a valid folder name and its setup is JSON; a bad campaign, size or case is an error
+  naming it;
+* a case whose setup changed starts afresh: its old folder is kept beside it, never resumed;
+* the smoke size of every campaign runs locally (``pfsph campaign calibration smoke``) and reproduces the
+  committed smoke tables (``results/*/..._smoke.csv``) to 1e-9, cost columns aside; every row has its cost;
+* a calibration campaign killed mid-way (SIGTERM to its process group, as Slurm sends it) and started again
+  runs no finished case again and gives the same tables.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from pfsph import calibration as cal
+from pfsph import workflow as wf
+from pfsph.errors import ParameterError
+from snakemake_records import jobs_in_log, read_table, same_tables
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIG = wf.load_config(ROOT / "config" / "config.yaml")
+PFSPH = str(Path(sys.executable).with_name("pfsph"))
+#: the case-name pattern of the rule calibration_case (a folder name)
+CASE = re.compile(r"^[A-Za-z0-9_.@-]+$")
+
+
+def smoke_tables():
+    """{path relative to <results>: committed table} of every campaign's smoke size, extra tables included."""
+    out = []
+    for name in CONFIG["calibration"]:
+        spec = cal.tables(CONFIG, name, "smoke")
+        out += [spec["table"], *spec["extra"].values()]
+    return out
+
+
+def test_config_and_package_name_the_same_campaigns_and_sizes():
+    assert set(CONFIG["calibration"]) == set(cal.CAMPAIGNS)
+    for name, section in CONFIG["calibration"].items():
+        assert set(section["sizes"]) == set(cal.sizes(name)), name
+        assert "smoke" in section["sizes"], name
+        for size in section["sizes"]:
+            spec = cal.tables(CONFIG, name, size)
+            assert spec["table"].endswith(".csv") and set(spec["extra"]) == set(cal.extras(name))
+            cases = cal.cases(name, size)
+            assert cases, (name, size)
+            for key in cases:
+                assert CASE.match(key) and ".stale." not in key, (name, size, key)
+                assert json.loads(cal.setup_text(name, size, key)) == json.loads(json.dumps(cases[key], default=str))
+    # one table per campaign and size: no two write the same file
+    paths = [cal.tables(CONFIG, n, z)["table"] for n, s in CONFIG["calibration"].items() for z in s["sizes"]]
+    assert len(paths) == len(set(paths))
+
+
+def test_bad_campaign_size_and_case_are_errors_naming_them():
+    with pytest.raises(ParameterError, match="'sigma-drop'.*sigma-slab"):
+        cal.module("sigma-drop")
+    with pytest.raises(ParameterError, match="has no size 'paper'"):
+        cal.tables(CONFIG, "sigma-slab", "paper")
+    with pytest.raises(ParameterError, match="no case 'slab-x'"):
+        cal.setup_text("sigma-slab", "smoke", "slab-x")
+    bad = json.loads(json.dumps(CONFIG))
+    bad["calibration"]["film-map"]["sizes"]["smoke"]["extra"] = {}
+    with pytest.raises(ParameterError, match="extra tables frames"):
+        cal.tables(bad, "film-map", "smoke")
+    res = subprocess.run([PFSPH, "campaign", "sigma-slab", "paper", "-n"], capture_output=True, text=True, cwd=ROOT)
+    assert res.returncode == 2 and "has no size 'paper'" in res.stderr, res.stderr
+    res = subprocess.run([PFSPH, "campaign", "calibration", "huge", "-n"], capture_output=True, text=True, cwd=ROOT)
+    assert res.returncode == 2 and "no calibration campaign has the size 'huge'" in res.stderr, res.stderr
+
+
+def test_the_schema_refuses_a_size_without_its_table(tmp_path):
+    bad = json.loads(json.dumps(CONFIG))
+    del bad["calibration"]["structure"]["sizes"]["smoke"]["table"]
+    with pytest.raises(ParameterError, match="calibration/structure/sizes/smoke.*'table' is a required property"):
+        wf.validate_config(bad, ROOT / "workflow" / "schemas" / "config.schema.yaml")
+
+
+def test_campaign_list_names_every_calibration_campaign():
+    res = subprocess.run([PFSPH, "campaign", "list"], capture_output=True, text=True, cwd=ROOT)
+    assert res.returncode == 0, res.stderr
+    lines = {line.split()[0]: line for line in res.stdout.splitlines() if line.strip()}
+    for name, section in CONFIG["calibration"].items():
+        assert name in lines and "snakemake" in lines[name] and " ".join(section["sizes"]) in lines[name], lines
+
+
+def test_a_changed_setup_starts_afresh_beside_the_old_folder(tmp_path, monkeypatch):
+    """pfsph.calibration.run: a folder that ran another setup moves to <case>.stale.<k>/; the same setup reuses it."""
+    import types
+
+    calls = []
+
+    def run_case(size, name, work, table):
+        calls.append(sorted(p.name for p in work.iterdir()))
+        (work / "left.txt").write_text("x")
+        table.append({"name": name, "value": 1.0, "cores": 1})
+
+    fake = types.SimpleNamespace(SIZES=("smoke",), DECKS=(), run_case=run_case,
+                                 cases=lambda size: {"a": {"steps": fake.steps}}, steps=10)
+    monkeypatch.setitem(cal.CAMPAIGNS, "fake", "fake")
+    monkeypatch.setattr(cal, "module", lambda name: fake)
+    work, out = tmp_path / "fake" / "smoke" / "a", tmp_path / "record.json"
+    rec = cal.run("fake", "smoke", "a", work, out)
+    assert rec["rows"][0]["value"] == "1" and float(rec["rows"][0]["wall_s"]) >= 0
+    assert rec["rows"][0]["campaign"] == "fake" and rec["rows"][0]["size"] == "smoke" and rec["rows"][0]["host"]
+    cal.run("fake", "smoke", "a", work, out)  # the same setup: the same folder, its files kept
+    assert "left.txt" in calls[-1] and not list(work.parent.glob("a.stale.*"))
+    fake.steps = 20
+    cal.run("fake", "smoke", "a", work, out)  # another setup: a fresh folder, the old one kept
+    assert "left.txt" not in calls[-1]
+    stale = work.parent / "a.stale.1"
+    assert (stale / "left.txt").is_file() and json.loads((stale / "setup.json").read_text()) == {"steps": 10}
+    assert json.loads((work / "setup.json").read_text()) == {"steps": 20}
+
+
+def campaign(directory, *args, **popen):
+    cmd = [PFSPH, "campaign", "calibration", "smoke", "--directory", str(directory), "--cores", "2", *args]
+    if popen:
+        return subprocess.Popen(cmd, cwd=ROOT, stdout=popen.pop("stdout"), stderr=subprocess.STDOUT, text=True,
+                                start_new_session=True)
+    return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=900, check=False)
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    """The calibration's smoke size, once, in a temporary folder."""
+    directory = tmp_path_factory.mktemp("calibration")
+    t0 = time.perf_counter()
+    res = campaign(directory)
+    assert res.returncode == 0, res.stdout[-4000:] + res.stderr[-4000:]
+    return directory, time.perf_counter() - t0
+
+
+@pytest.mark.slow
+def test_smoke_reproduces_the_committed_smoke_tables(smoke_run):
+    directory, seconds = smoke_run
+    results = directory / CONFIG["results"]
+    for rel in smoke_tables():
+        committed = ROOT / "results" / rel
+        assert committed.is_file(), f"{committed}: the committed smoke table (pfsph campaign calibration smoke)"
+        ran = results / rel
+        if rel.endswith(("gr_smoke.csv", "msd_smoke.csv", "shear_smoke.csv", "_frames.csv")):
+            a, b = ran.read_text().splitlines(), committed.read_text().splitlines()
+            assert len(a) == len(b) and a[0] == b[0], rel
+            same_tables({k: dict(zip(a[0].split(","), r.split(","))) for k, r in enumerate(a[1:])},
+                        {k: dict(zip(b[0].split(","), r.split(","))) for k, r in enumerate(b[1:])}, 1e-9)
+            continue
+        same_tables(read_table(ran), read_table(committed), 1e-9)
+        for row in read_table(ran).values():  # every row: its cost, its campaign and case
+            assert row.get("wall_s") or row.get("wall_s_case"), (rel, row["name"])
+            assert row["cores"] and row["campaign"] and row["size"] == "smoke" and row["case"], (rel, row["name"])
+    print(f"calibration smoke: {seconds:.0f} s")
+
+
+@pytest.mark.slow
+def test_a_killed_calibration_resumes_without_running_finished_cases(tmp_path, smoke_run):
+    """SIGTERM to the front door's process group once two cases have finished; the next start runs only the
+    cases without a record, and the tables equal those of the uninterrupted campaign."""
+    reference, _ = smoke_run
+    out = open(tmp_path / "first.log", "w")
+    proc = campaign(tmp_path, stdout=out)
+    deadline = time.monotonic() + 300
+    while len(list((tmp_path / CONFIG["runs"]).glob("*/smoke/*/record.json"))) < 2:
+        assert proc.poll() is None and time.monotonic() < deadline, (tmp_path / "first.log").read_text()[-3000:]
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGTERM)
+    assert proc.wait(timeout=60) != 0
+    out.close()
+    done = {p.parent.name for p in (tmp_path / CONFIG["runs"]).glob("*/smoke/*/record.json")}
+    assert 2 <= len(done) < sum(len(cal.cases(n, "smoke")) for n in cal.CAMPAIGNS)
+    res = campaign(tmp_path)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    logs = sorted((tmp_path / ".snakemake" / "log").glob("*.snakemake.log"), key=lambda p: p.stat().st_mtime)
+    again = {Path(o).parent.name for o in jobs_in_log(logs[-1].read_text()) if o.endswith("record.json")}
+    assert again and not done & again, (done, again)
+    for name in CONFIG["calibration"]:
+        rel = cal.tables(CONFIG, name, "smoke")["table"]
+        a, b = read_table(reference / CONFIG["results"] / rel), read_table(tmp_path / CONFIG["results"] / rel)
+        resumed = {n for n, row in b.items() if row.get("resumed_from_step")}  # a film resumed from its restart file
+        same_tables({n: a[n] for n in a if n not in resumed}, {n: b[n] for n in b if n not in resumed}, 1e-9)
+        same_tables({n: a[n] for n in resumed}, {n: b[n] for n in resumed}, 0.05)
