@@ -93,8 +93,8 @@ def sigma_section(plt):
     path = PATHS.results / "sigma_profiles.csv"
     if path.is_file():
         with open(path, newline="") as fh:
-            for name, r_, n_ in csv.reader(fh):
-                prof[name].append((float(r_), float(n_)))
+            for row in csv.DictReader(fh):
+                prof[row["name"]].append((float(row["r"]), float(row["n"])))
         radius = {r["name"]: f(r["radius"]) for r in rows}
         print("\n| drop | n(r < R - 1.5h) | n(R - 1.5h ... R - 0.6h) | skin peak n (at r) |")
         print("|---|---|---|---|")

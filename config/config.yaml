@@ -403,6 +403,12 @@ regime:                          # Fig. 16: Re_max against s_sf, dry and prewett
 # (and convergence's landing) are read as they are: their rows ran these cases through the drivers the
 # engine replaced, and a laptop rerun rewrites a table whole from the records of its cases.
 calibration:
+  sigma-drop:
+    sizes:
+      smoke: {table: calibration/sigma_smoke.csv, runtime: 10, mem_mb: 1000,
+              extra: {profiles: calibration/sigma_profiles_smoke.csv, shells: calibration/sigma_pressure_shells_smoke.csv}}
+      laptop: {table: calibration/sigma.csv, runtime: 120, mem_mb: 4000,
+               extra: {profiles: calibration/sigma_profiles.csv, shells: calibration/sigma_pressure_shells.csv}}
   sigma-slab:
     sizes:
       smoke: {table: calibration/sigma_slab_smoke.csv, runtime: 10, mem_mb: 1000}
@@ -430,6 +436,10 @@ calibration:
       smoke: {table: convergence/theta0_smoke.csv, runtime: 10, mem_mb: 1000}
       landing: {table: convergence/theta0_landing.csv, runtime: 600, mem_mb: 4000}
       hold: {table: convergence/theta0_hold.csv, runtime: 300, mem_mb: 2000}
+  reduced-wall:
+    sizes:
+      smoke: {table: roughness/reduced_wall_smoke.csv, runtime: 10, mem_mb: 1000}
+      laptop: {table: roughness/reduced_wall.csv, runtime: 120, mem_mb: 4000}
   structure:
     sizes:
       smoke: {table: structure/summary_smoke.csv, runtime: 10, mem_mb: 1000,

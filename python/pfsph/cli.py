@@ -434,7 +434,7 @@ def _cmd_campaign_list(args):
     if root is not None:
         config = workflow.load_config(root / "config" / "config.yaml")
         for name, target in workflow.TARGETS.items():
-            sizes = config["sizes"] if name == "inclined" else config[name]["sizes"]
+            sizes = config["sizes"] if name in ("inclined", "trailing-films") else config[name]["sizes"]
             rows.append((name, "snakemake", " ".join(sizes), f"pfsph campaign {name} SIZE (target {target})"))
         from . import calibration
 
@@ -584,7 +584,7 @@ def _cmd_campaign_inclined(args):
     config = workflow.load_config(root / "config" / "config.yaml")
     # an unknown size or a bad grid stops here, before Snakemake starts
     calibration_names = tuple(config.get("calibration") or {})
-    if name == "inclined":
+    if name in ("inclined", "trailing-films"):
         workflow.grid(config, args.size)
     elif name == "calibration":
         from . import calibration
@@ -945,7 +945,9 @@ def build_parser():
     for name, what in (("prewetted", "sliding drops on prewetted walls (section 5, Figs. 13-15)"),
                        ("rough", "sliding drops on rough walls and the smooth wall (section 6, Figs. 17-18)"),
                        ("regime", "the regime map of Fig. 16 from the tables of the inclined and prewetted "
-                                  "campaigns (running those it needs)")):
+                                  "campaigns (running those it needs)"),
+                       ("trailing-films", "the films the dry sliding drops leave (section 5's initial film), "
+                                          "running the sliding drops it needs")):
         q = cs.add_parser(name, help=f"run the campaign of {what} with Snakemake",
                           epilog=f"Examples: pfsph campaign {name} smoke; pfsph campaign {name} laptop -n (dry run); "
                                  f"pfsph campaign {name} paper --profile slurm. Every other argument goes to "

@@ -319,7 +319,8 @@ def measured_throughput(tables) -> dict | None:
 #: the campaigns of sliding drops on walls other than the dry flat one, each a section of the config
 WALL_CAMPAIGNS = ("prewetted", "rough")
 #: the Snakemake target of each ``pfsph campaign`` that runs Snakemake
-TARGETS = {"inclined": "all", "prewetted": "prewetted", "rough": "rough", "regime": "regime"}
+TARGETS = {"inclined": "all", "prewetted": "prewetted", "rough": "rough", "regime": "regime",
+           "trailing-films": "trailing_films"}
 #: ``pfsph scene droplet`` options the rules set themselves: a wall's ``scene`` must not
 RULE_SCENE_OPTIONS = ("radius", "particles", "box", "lz", "thickness", "gap", "prewet", "out", "json")
 #: deck -var the rules set themselves: a wall's ``vars`` must not

@@ -63,8 +63,8 @@ def test_config_and_package_name_the_same_campaigns_and_sizes():
 
 
 def test_bad_campaign_size_and_case_are_errors_naming_them():
-    with pytest.raises(ParameterError, match="'sigma-drop'.*sigma-slab"):
-        cal.module("sigma-drop")
+    with pytest.raises(ParameterError, match="'sigma-foam'.*sigma-slab"):
+        cal.module("sigma-foam")
     with pytest.raises(ParameterError, match="has no size 'paper'"):
         cal.tables(CONFIG, "sigma-slab", "paper")
     with pytest.raises(ParameterError, match="no case 'slab-x'"):
@@ -189,3 +189,35 @@ def test_a_killed_calibration_resumes_without_running_finished_cases(tmp_path, s
         resumed = {n for n, row in b.items() if row.get("resumed_from_step")}  # a film resumed from its restart file
         same_tables({n: a[n] for n in a if n not in resumed}, {n: b[n] for n in b if n not in resumed}, 1e-9)
         same_tables({n: a[n] for n in resumed}, {n: b[n] for n in resumed}, 0.05)
+
+
+@pytest.mark.slow
+def test_trailing_films_of_the_smoke_sliding_runs_reproduce_the_committed_table(tmp_path):
+    """pfsph campaign trailing-films smoke: the inclined smoke's sliding runs, then the film each left
+    (rule trailing_film), one row per run keyed by its physical parameters, as committed."""
+    res = subprocess.run([PFSPH, "campaign", "trailing-films", "smoke", "--directory", str(tmp_path)], cwd=ROOT,
+                         capture_output=True, text=True, timeout=600, check=False)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    ran = read_table(tmp_path / CONFIG["results"] / "films" / "trailing_films_smoke.csv")
+    sliding = [r for r in wf.grid(CONFIG, "smoke") if r.campaign == "sliding"]
+    assert set(ran) == {r.key for r in sliding}
+    for row in ran.values():
+        assert float(row["wall_s"]) > 0 and float(row["run_wall_s"]) > 0 and row["size"] == "smoke"
+        assert row["dump"] == f"{row['name']}/sliding.dump"
+    same_tables(ran, read_table(ROOT / "results" / "films" / "trailing_films_smoke.csv"), 1e-9)
+
+
+def test_table_merge_replaces_only_the_rows_of_the_cases_run_again(tmp_path):
+    """python -m pfsph.calibration table --merge: one case run again by hand into a table whose other cases have
+    no record here keeps their rows, in place; without --merge the table is the records' alone."""
+    old = tmp_path / "t.csv"
+    cal.write_csv(old, [{"name": "a@1", "case": "a", "x": "1"}, {"name": "b@1", "case": "b", "x": "2"},
+                        {"name": "b@2", "case": "b", "x": "3"}, {"name": "c@1", "case": "c", "x": "4"}])
+    rec = tmp_path / "b.json"
+    rec.write_text(json.dumps({"case": "b", "rows": [{"name": "b@1", "case": "b", "x": "20"}], "extra": {}}))
+    res = subprocess.run([sys.executable, "-m", "pfsph.calibration", "table", "--merge", "--out", str(old), str(rec)],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert [(r["name"], r["x"]) for r in cal.ResultsTable(old).rows()] == [("a@1", "1"), ("b@1", "20"), ("c@1", "4")]
+    cal.table([rec], old)
+    assert [r["name"] for r in cal.ResultsTable(old).rows()] == ["b@1"]

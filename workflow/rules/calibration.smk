@@ -44,6 +44,9 @@ rule calibration_case:
     """One case of a calibration campaign in its run folder: its rows, extra tables and cost (record.json)."""
     input:
         decks=lambda w: calibration_decks(w.calibration),
+        # the cases whose folders this one reads (the reduced wall's full wall)
+        needs=lambda w: [f"{calibration_case_dir(w.calibration, w.calsize, c)}/record.json"
+                         for c in cal.needs(w.calibration, w.calsize, w.case)],
     output:
         record=f"{RUNS_ROOT}/{{calibration}}/{{calsize}}/{{case}}/record.json",
     log:
@@ -56,13 +59,13 @@ rule calibration_case:
         calibration="|".join(CALIBRATION),
         calsize="[a-z0-9_-]+",
         case="[A-Za-z0-9_.@-]+",
-    threads: 1
+    threads: lambda w: cal.ranks(w.calibration, w.calsize, w.case)
     resources:
         mem_mb=lambda w: calibration_spec(w.calibration, w.calsize)["mem_mb"],
         runtime=lambda w: calibration_spec(w.calibration, w.calsize)["runtime"],
     shell:
         "{PY} -m pfsph.calibration run {wildcards.calibration} {wildcards.calsize} {wildcards.case} "
-        "--workdir {params.workdir} --json {output.record} --inputs {ROOT}/inputs > {log} 2>&1"
+        "--workdir {params.workdir} --json {output.record} --inputs $(dirname {input.decks[0]}) > {log} 2>&1"
 
 
 # the table rules: one per campaign and size (their outputs are the config's paths)
@@ -78,6 +81,8 @@ for _campaign, _section in CALIBRATION.items():
             output:
                 table=f"{RESULTS_ROOT}/{_spec['table']}",
                 extra=[f"{RESULTS_ROOT}/{p}" for p in _spec["extra"].values()],
+            log:
+                f"{RUNS_ROOT}/{_campaign}/{_size}/table.log",
             params:
                 extra=" ".join(f"--extra {stem}={RESULTS_ROOT}/{p}" for stem, p in _spec["extra"].items()),
             threads: 1
@@ -86,7 +91,7 @@ for _campaign, _section in CALIBRATION.items():
                 runtime=10,
             localrule: True
             shell:
-                "{PY} -m pfsph.calibration table --out {output.table} {params.extra} {input}"
+                "{PY} -m pfsph.calibration table --out {output.table} {params.extra} {input} > {log} 2>&1"
 
     rule:
         name:

@@ -52,3 +52,47 @@ rule analyze_sliding:
         "do if [ -e $f ]; then dumps+=($f); fi; done; "
         "{PFSPH} analyze sliding \"${{dumps[@]}}\" \"${{logs[@]}}\" "
         "--alpha {wildcards.alpha} --mu {wildcards.mu} {params.gflag} --quiet --json {output.json} > {log} 2>&1"
+
+
+rule trailing_film:
+    """The film a dry sliding drop leaves on the wall (section 5's initial film): pfsph.calibration.trailing_films."""
+    input:
+        run=f"{SLIDING}/run.json",
+        analysis=f"{SLIDING}/analysis.json",
+    output:
+        record=f"{SLIDING}/trailing_film.json",
+    log:
+        f"{SLIDING}/trailing_film.log",
+    params:
+        dir=lambda w: run_dir(w, "sliding"),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    shell:
+        "{PY} -m pfsph.calibration.trailing_films {params.dir} --size {wildcards.size} --json {output.record} "
+        "> {log} 2>&1"
+
+
+rule trailing_films_table:
+    """One row per dry sliding run of the size: the film it left (results/films/trailing_films_<size>.csv)."""
+    input:
+        lambda w: runs_of("sliding", w.size, "trailing_film.json"),
+    output:
+        f"{RESULTS_ROOT}/films/trailing_films_{{size}}.csv",
+    log:
+        f"{RUNS}/{{size}}/sliding/trailing_films_table.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    localrule: True
+    shell:
+        "{PY} -m pfsph.calibration table --out {output} {input} > {log} 2>&1"
+
+
+rule trailing_films:
+    """Target: the trailing films of the dry sliding runs of --config size=... (pfsph campaign trailing-films SIZE)."""
+    input:
+        f"{RESULTS_ROOT}/films/trailing_films_{SIZE}.csv" if any(r.campaign == "sliding" for r in GRID) else [],
+    localrule: True

@@ -16,12 +16,16 @@ Every calibration campaign is a module of this package with one interface:
 ``EXTRA`` (optional)
     Names of further tables a case writes into its folder as ``<extra>.csv`` (the film map's frames,
     the structure's curves).
+``needs(size, name)``, ``ranks(size, name)`` (optional)
+    The cases whose folders a case reads (they run first: the reduced wall's comparisons with the full
+    wall), and the MPI ranks of a case (default 1).
 
-The campaigns (:data:`CAMPAIGNS`): ``sigma-slab`` (planar slabs: sigma(s_ff) and its setup spread),
+The campaigns (:data:`CAMPAIGNS`): ``sigma-drop`` (free drops: sigma(R), Fig. 2, with the density profiles and
+the pressure in shells), ``sigma-slab`` (planar slabs: sigma(s_ff) and its setup spread),
 ``contact-angle`` (theta0(s_sf), section 3.2), ``low-angles`` (other walls for the paper's 25 and 40 deg),
 ``film-map`` (films on prewetted walls, Fig. 12 as a map), ``stability-map`` (docs/stability.md),
 ``convergence`` (the resolution and hold sequences of docs/convergence.md) and ``structure`` (is the fluid at
-rest a liquid: docs/model.md section 11).
+rest a liquid: docs/model.md section 11) and ``reduced-wall`` (the reduced rough wall against the full one).
 
 :func:`run` is one case (the rule ``calibration_case``: ``python -m pfsph.calibration run ...``), :func:`table`
 the size's table from the cases' records (the table rules), in case order, so it is the same whatever order
@@ -45,6 +49,7 @@ from ..errors import ParameterError
 
 #: campaign name -> module of this package
 CAMPAIGNS = {
+    "sigma-drop": "sigma_drop",
     "sigma-slab": "sigma_slab",
     "contact-angle": "contact_angle",
     "low-angles": "low_angles",
@@ -52,6 +57,7 @@ CAMPAIGNS = {
     "stability-map": "stability_map",
     "convergence": "convergence",
     "structure": "structure",
+    "reduced-wall": "reduced_wall",
 }
 #: the columns :func:`run` adds to every row
 RECORD = ("campaign", "size", "case", "host")
@@ -91,6 +97,18 @@ def setup_text(campaign: str, size: str, name: str) -> str:
 
 def extras(campaign: str) -> tuple:
     return tuple(getattr(module(campaign), "EXTRA", ()))
+
+
+def needs(campaign: str, size: str, name: str) -> list:
+    """The cases whose folders case ``name`` reads: they run before it."""
+    mod = module(campaign)
+    return list(mod.needs(size, name)) if hasattr(mod, "needs") else []
+
+
+def ranks(campaign: str, size: str, name: str) -> int:
+    """MPI ranks of case ``name`` (the rule's threads)."""
+    mod = module(campaign)
+    return int(mod.ranks(size, name)) if hasattr(mod, "ranks") else 1
 
 
 def tables(config: dict, campaign: str, size: str) -> dict:
@@ -182,30 +200,50 @@ def run(campaign: str, size: str, name: str, work: str | Path, out: str | Path, 
 
 
 def write_csv(path: str | Path, rows: list) -> Path:
-    """``rows`` (dicts) to ``path``, the header the union of their keys in first-seen order, atomically."""
+    """``rows`` (dicts) to ``path``, the header the union of their keys in first-seen order, atomically (no
+    rows: an empty file)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     keys = list(dict.fromkeys(k for r in rows for k in r))
     tmp = path.with_suffix(".tmp")
     with open(tmp, "w", newline="", encoding="utf-8") as fh:
-        writer = csv.DictWriter(fh, fieldnames=keys, restval="")
-        writer.writeheader()
-        writer.writerows(rows)
+        if keys:
+            writer = csv.DictWriter(fh, fieldnames=keys, restval="")
+            writer.writeheader()
+            writer.writerows(rows)
     os.replace(tmp, path)
     return path
 
 
-def table(records: list, out: str | Path, extra_out: dict | None = None) -> Path:
+def table(records: list, out: str | Path, extra_out: dict | None = None, merge: bool = False) -> Path:
     """The table ``out`` from the case records (JSON files of :func:`run`), in the order given; each extra
-    table (``{stem: path}``) from the records' extra tables."""
+    table (``{stem: path}``) from the records' extra tables.
+
+    With ``merge``, the records' rows replace those of their cases in the tables as they are (a row of the
+    case, by its ``case`` column or its name), in place, and the other rows stay: one case run again by hand
+    (``python -m pfsph.calibration run``) into a committed table whose other cases have no record here.
+    """
     loaded = [json.loads(Path(r).read_text(encoding="utf-8")) for r in records]
     names = [row["name"] for rec in loaded for row in rec["rows"]]
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
         raise ParameterError(f"rows named twice in {out}: {', '.join(twice)}")
-    write_csv(out, [row for rec in loaded for row in rec["rows"]])
+    cases_run = {rec["case"] for rec in loaded}
+
+    def combined(path, new):
+        if not merge or not Path(path).is_file():
+            return new
+        old = ResultsTable(path).rows()
+        mine = [k for k, r in enumerate(old) if r.get("name") in names or r.get("case") in cases_run
+                or r.get("run") in cases_run]
+        at = mine[0] if mine else len(old)
+        kept = [r for k, r in enumerate(old) if k not in set(mine)]
+        at -= sum(1 for k in mine if k < at)
+        return kept[:at] + new + kept[at:]
+
+    write_csv(out, combined(out, [row for rec in loaded for row in rec["rows"]]))
     for stem, path in (extra_out or {}).items():
-        write_csv(path, [row for rec in loaded for row in rec["extra"].get(stem, [])])
+        write_csv(path, combined(path, [row for rec in loaded for row in rec["extra"].get(stem, [])]))
     return Path(out)
 
 

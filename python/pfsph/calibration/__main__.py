@@ -2,7 +2,7 @@
 
     python -m pfsph.calibration list [CAMPAIGN [SIZE]]
     python -m pfsph.calibration run CAMPAIGN SIZE CASE --workdir DIR --json RECORD [--inputs DIR]
-    python -m pfsph.calibration table --out CSV [--extra STEM=CSV ...] RECORD ...
+    python -m pfsph.calibration table --out CSV [--extra STEM=CSV ...] [--merge] RECORD ...
     python -m pfsph.calibration figures CAMPAIGN SIZE [--results DIR]
 
 Run the campaigns themselves with ``pfsph campaign CAMPAIGN SIZE`` (Snakemake: resume, setup changes,
@@ -68,7 +68,9 @@ def main(argv=None) -> int:
     q.add_argument("records", nargs="+")
     q.add_argument("--out", required=True)
     q.add_argument("--extra", action="append", default=[], metavar="STEM=CSV", help="an extra table of the records")
-    q.set_defaults(func=lambda a: table(a.records, a.out, dict(e.split("=", 1) for e in a.extra)) and 0)
+    q.add_argument("--merge", action="store_true",
+                   help="replace the rows of the records' cases in the tables as they are, keep the others")
+    q.set_defaults(func=lambda a: table(a.records, a.out, dict(e.split("=", 1) for e in a.extra), a.merge) and 0)
     q = sub.add_parser("figures", help="draw a size's figures from its tables (film-map, stability-map)")
     q.add_argument("campaign", choices=list(CAMPAIGNS))
     q.add_argument("size")

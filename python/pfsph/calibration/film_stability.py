@@ -16,7 +16,7 @@ The grid: s_sf in {0.01, 0.035, 0.06} (the calibrated 110, 80 and 60 deg,
 :data:`pfsph.params.S_SF_FOR_PAPER_THETA`) and {0.08, 0.10} beyond the last calibrated angle, where
 the constant-density wall lets fluid into its top layer (docs/calibration.md section 4.4: the
 ``leak_*`` columns), times T in {0.3, 0.4, 0.5} h (the paper's 0.3-0.5 h; 0.3 h is also the value
-``results/films/trailing_films.csv`` recommends; run in the order 0.3, 0.5, 0.4), and at the laptop size the
+``results/films/trailing_films_laptop.csv`` recommends; run in the order 0.3, 0.5, 0.4), and at the laptop size the
 boundary points again with seed 8 (``GRIDS["laptop"]["repeat"]``).  ``paper`` is the
 paper's statement for the angle: broken for theta0 >= 60 deg; the paper's stable 25-40 deg have no
 calibrated s_sf.

@@ -1,13 +1,13 @@
 """The film the dry sliding drops leave on the wall: how thick, for the prewetted walls of section 5.
 
-    .venv/bin/python calibration/trailing_films.py [--runs DIR] [--size laptop] [--only NAME ...]
-    pfsph campaign run trailing-films [--runs DIR]
+    pfsph campaign trailing-films SIZE        # the rule trailing_film of every dry sliding run, and the table
 
 The paper takes the initial film of its prewetted walls "by probing the film left behind in the
-simulations with initially dry conditions" (section 5; 0.3-0.5 h, Fig. 13).  This driver measures
-that film on the dumps of the dry sliding campaign (``inputs/sliding_drop.lmp`` run by
-``workflow/``: ``runs/inclined/<size>/sliding/<name>/sliding.dump`` and ``log.lammps``) with
-:class:`pfsph.analysis.film.FilmAnalysis`:
+simulations with initially dry conditions" (section 5; 0.3-0.5 h, Fig. 13).  The inclined campaign's rule
+``trailing_film`` (workflow/rules/sliding.smk) measures that film on the dump of each dry sliding run
+(``runs/inclined/<size>/sliding/<key>/sliding.dump``, its ``run.json``) with
+:class:`pfsph.analysis.film.FilmAnalysis` (``python -m pfsph.calibration.trailing_films RUN_DIR --json
+RECORD``), and ``trailing_films_table`` writes ``results/films/trailing_films_<size>.csv``:
 
 * the **film** is the fluid outside the main drop (the film cut of the sliding analysis: fluid
   columns lower than ``film_height`` = 0.6 h, two fluid layers, are not drop) within 1.5 h of the
@@ -27,37 +27,30 @@ that film on the dumps of the dry sliding campaign (``inputs/sliding_drop.lmp`` 
   1 and 2 h and film cuts of 0.4, 0.6 and 1.0 h (columns ``mean_thickness_c<cell>_fh<cut>``) and
   their ranges.
 
-One row per run to ``results/films/trailing_films.csv`` (runs already there are skipped), with the
-dry run's cost (``run_wall_s``, ``run_core_s``, from its ``run.json``) and the analysis's own ``wall_s``.
+One row per run, keyed by the run's physical parameters (its folder name), with the dry run's cost
+(``run_wall_s``, ``run_core_s``, from its ``run.json``) and the analysis's own ``wall_s``.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
-from pfsph.errors import UsageError
+from pfsph.campaign import Timer, cores
+from pfsph.errors import MissingFileError, report_errors
 from pfsph.units import PAPER_UNITS
 
-ROOT = CampaignPaths.beside(__file__).root
-PATHS = CampaignPaths(root=ROOT, name="films")  # results/films/
-TABLE = PATHS.results / "trailing_films.csv"
 #: the measure: the sliding analysis's film cut and the film analysis's cell (h)
 CELL, FILM_HEIGHT, MAX_HEIGHT, LEAK_DEPTH = 0.5, 0.6, 1.5, 0.2
 #: the sensitivity grid: cell sizes and film cuts (h)
 CELLS, FILM_HEIGHTS = (0.5, 1.0, 2.0), (0.4, 0.6, 1.0)
 LATE = 0.25  # the last quarter of the frames
 UM = PAPER_UNITS.to_si(1.0, "length") * 1e6  # um per h
-
-
-def runs_of(folder: Path) -> list[Path]:
-    """Run folders under ``folder`` holding a ``sliding.dump``."""
-    return sorted(p.parent for p in Path(folder).glob("*/sliding.dump"))
 
 
 def measure(dump: Path, cell: float, film_height: float, frames=None):
@@ -82,7 +75,7 @@ def analyze(folder: Path) -> dict:
     late = list(range(max(0, int(n_frames * (1 - LATE))), n_frames))
     with Timer() as t:
         main = measure(dump, CELL, FILM_HEIGHT).results
-        row = {"name": folder.name, "dump": str(dump), "frames": n_frames,
+        row = {"name": folder.name, "dump": f"{folder.name}/sliding.dump", "frames": n_frames,
                **{k: meta.get(k) for k in ("R", "theta0", "s_sf", "alpha", "mu", "fluid_particles")},
                "cell": CELL, "film_height": FILM_HEIGHT, "max_height": MAX_HEIGHT, "leak_depth": LEAK_DEPTH}
         keys = ("film_fraction", "coverage", "mean_thickness", "median_thickness", "max_thickness", "trail_fraction",
@@ -116,30 +109,40 @@ def analyze(folder: Path) -> dict:
     return row
 
 
+def record(folder: Path, out: Path) -> dict:
+    """Measure the run in ``folder`` and write its record ``out`` (JSON, the shape of
+    :func:`pfsph.calibration.run`'s: ``rows`` and no extra tables), atomically."""
+    folder = Path(folder)
+    if not (folder / "sliding.dump").is_file():
+        raise MissingFileError(f"no sliding.dump in {folder}: the dry sliding run has not written its dump")
+    row = analyze(folder)
+    rec = {"case": folder.name, "rows": [row], "extra": {}}
+    out = Path(out)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text(json.dumps(rec, indent=1, default=float) + "\n", encoding="utf-8")
+    os.replace(tmp, out)
+    return rec
+
+
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--size", default="laptop", help="size of the dry sliding campaign (default laptop)")
-    p.add_argument("--runs", type=Path,
-                   help="folder of the dry sliding runs (default runs/inclined/<size>/sliding/ of the checkout)")
-    p.add_argument("--only", nargs="*", help="run names to measure")
+    p = argparse.ArgumentParser(prog="python -m pfsph.calibration.trailing_films", description=__doc__.split("\n\n")[0])
+    p.add_argument("run", type=Path, help="the dry sliding run's folder (sliding.dump, run.json)")
+    p.add_argument("--json", type=Path, required=True, help="the record to write")
+    p.add_argument("--size", help="the campaign size (a column of the row)")
     args = p.parse_args(argv)
-    folder = args.runs if args.runs is not None else ROOT / "runs" / "inclined" / args.size / "sliding"
-    found = runs_of(folder)
-    if not found:
-        raise UsageError(f"no sliding.dump under {folder}: run the dry sliding campaign first "
-                         "(pfsph campaign inclined), or give --runs")
-    table = ResultsTable(TABLE)
-    for run in found:
-        if (args.only and run.name not in args.only) or table.done(run.name):
-            continue
-        row = analyze(run)
-        row["size"] = args.size
-        table.append(row)
-        print(run.name, {k: round(row[k], 4) if isinstance(row[k], float) else row[k]
-                         for k in ("film_fraction", "coverage", "mean_thickness", "median_thickness",
-                                   "max_thickness", "trail_fraction", "mean_thickness_min", "mean_thickness_max",
-                                   "n_leak")}, flush=True)
-    return 0
+
+    def go():
+        rec = record(args.run, args.json)
+        row = rec["rows"][0]
+        if args.size:
+            row["size"] = args.size
+            args.json.write_text(json.dumps(rec, indent=1, default=float) + "\n", encoding="utf-8")
+        print(args.run.name, {k: round(row[k], 4) if isinstance(row[k], float) else row[k]
+                              for k in ("film_fraction", "coverage", "mean_thickness", "median_thickness",
+                                        "max_thickness", "trail_fraction", "mean_thickness_min",
+                                        "mean_thickness_max", "n_leak")}, flush=True)
+
+    return report_errors(go)
 
 
 if __name__ == "__main__":

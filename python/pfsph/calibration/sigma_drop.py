@@ -1,32 +1,33 @@
-"""Surface tension of free drops (paper section 3.1, Fig. 2): sigma vs R, r_v, start, cohesion.
+"""Surface tension of free drops (paper section 3.1, Fig. 2): sigma vs R, r_v, start, cohesion; the campaign
+``sigma-drop``.
 
-    .venv/bin/python calibration/sigma.py [--only NAME ...] [--list]
+    pfsph campaign sigma-drop smoke|laptop
 
-Runs ``inputs/surface_tension.lmp`` for each case of ``CASES`` (serial, one
-core), measures the virial pressure of eq. 25 inside r_v = R - h and
-r_v = R - 1.5 h over the second half of the run, sigma = R dP / 2, the radial
-number-density profile n(r) of the last frames and whether the drop held
-together, and appends one row per case to ``results/calibration/sigma.csv`` (and the
-profile to ``results/calibration/sigma_profiles.csv``).  Cases already in the table
-are skipped.
+Each case runs ``inputs/surface_tension.lmp`` (serial, one core), measures the virial pressure of eq. 25
+inside r_v = R - h and r_v = R - 1.5 h over the second half of the run, sigma = R dP / 2, the radial
+number-density profile n(r) of the last frames and whether the drop held together: one row per case to
+the size's table (laptop: ``results/calibration/sigma.csv``), the profile to the extra table ``profiles``
+(``sigma_profiles.csv``) and, for the equilibrated drops of R >= 4 h, the virial pressure in concentric
+shells to the extra table ``shells`` (``sigma_pressure_shells.csv``): the Laplace test (eq. 25) assumes
+that the whole sphere r < r_v is at one pressure; the shells show whether it is.
 """
 
 from __future__ import annotations
 
-import argparse
-import csv
-import shutil
-import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
-from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
-from pfsph.params import NUMBER_DENSITY, VDW_SCALE
+from pfsph.calibration import copy_deck, inputs_var, write_csv
+from pfsph.campaign import ResultsTable, Timer, cores
+from pfsph.params import CALIBRATED, NUMBER_DENSITY, VDW_SCALE
 
-PATHS = CampaignPaths.beside(__file__)
-
-TABLE = ResultsTable(PATHS.results / "sigma.csv")
+SIZES = ("smoke", "laptop")
+DECKS = ("surface_tension.lmp",)
+EXTRA = ("profiles", "shells")
+#: the drops whose interior pressure is measured in shells: equilibrated, R >= this, h
+SHELLS_FROM_R = 4.0
 
 EQ30 = {"equil": 1000, "mueq": 30.0}
 EQLONG = {"equil": 4000, "mueq": 30.0}
@@ -73,6 +74,21 @@ CASES = {
     "R5.0-shared-lattice-eq30-s0.05": (5.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
     "R6.0-shared-lattice-eq30-s0.05": (6.0, "shared", 0.05, "lattice", 2000, 3.0, EQ30),
 }
+#: CI: a lattice drop and a random (relaxed) start of R = 2 h at the calibrated s_ff, briefly (the chain, not sigma)
+SMOKE = {
+    "R2.0-shared-lattice-eq30-s0.078-smoke": (2.0, "shared", CALIBRATED.s_ff, "lattice", 400, 3.0,
+                                             {"equil": 200, "mueq": 30.0}),
+    "R2.0-shared-random-s0.078-smoke": (2.0, "shared", CALIBRATED.s_ff, "random", 400, 3.0),
+}
+
+
+def cases(size: str) -> dict:
+    """``{name: setup}``: R, cohesion, s_ff, start, steps, mu and the deck's other variables."""
+    out = {}
+    for name, (radius, cohesion, s, start, steps, *rest) in (SMOKE if size == "smoke" else CASES).items():
+        out[name] = {"R": radius, "cohesion": cohesion, "s_ff": s, "start": start, "steps": steps,
+                     "mu": rest[0] if rest else 1.0, **(rest[1] if len(rest) > 1 else {})}
+    return out
 
 
 def relaxed_drop(workdir: Path, radius: float, seed: int = 1) -> Path:
@@ -161,44 +177,86 @@ def analyze(dump: Path, radius: float) -> tuple[dict, np.ndarray, np.ndarray]:
     return out, rc, prof
 
 
-def run_case(name: str) -> None:
+def shell_pressures(dump: Path, edges) -> list[tuple[float, float, float, int]]:
+    """Virial pressure in shells about the main drop's centre of mass, over the second half of the frames.
+
+    Parameters
+    ----------
+    dump : pathlib.Path
+        Dump of ``inputs/surface_tension.lmp`` with the stress columns.
+    edges : sequence of float
+        Shell boundaries, h.
+
+    Returns
+    -------
+    list of tuple
+        ``(r_lo, r_hi, P, particles)`` per shell: h, h, pressure units, mean count per frame.
+    """
+    from pfsph.analysis.drop import FLUID_SELECTION, main_drop, select_atoms
+    from pfsph.dumpio import STRESS_COLUMNS, open_dump
+
+    u = open_dump(dump, columns=STRESS_COLUMNS)
+    fluid = select_atoms(u, FLUID_SELECTION, "fluid")
+    nf = u.trajectory.n_frames
+    sums = np.zeros(len(edges) - 1)
+    counts = np.zeros(len(edges) - 1)
+    frames = 0
+    for ts in u.trajectory[nf // 2:]:
+        drop = main_drop(fluid, ts.dimensions[:3])
+        r = np.linalg.norm(drop.positions - drop.com, axis=1)
+        trace = sum(np.asarray(ts.data[c], dtype=float)[fluid.indices][drop.mask] for c in STRESS_COLUMNS)
+        k = np.digitize(r, edges) - 1
+        ok = (k >= 0) & (k < len(edges) - 1)
+        sums += np.bincount(k[ok], weights=trace[ok], minlength=len(edges) - 1)
+        counts += np.bincount(k[ok], minlength=len(edges) - 1)
+        frames += 1
+    vol = 4.0 / 3.0 * np.pi * (np.asarray(edges[1:]) ** 3 - np.asarray(edges[:-1]) ** 3)
+    p = -sums / frames / (3.0 * vol)
+    return [(edges[i], edges[i + 1], float(p[i]), int(round(counts[i] / frames))) for i in range(len(p))]
+
+
+def run_case(size: str, name: str, work: Path, table: ResultsTable) -> None:
+    """Run the case in ``work``: its row, its profile (``profiles.csv``) and its shells (``shells.csv``)."""
     from pfsph.run import run_deck
 
-    radius, cohesion, s, start, steps, *rest = CASES[name]
-    mu = rest[0] if rest else 1.0
-    extra = rest[1] if len(rest) > 1 else {}
-    work = PATHS.runs / TABLE.name / name
+    c = cases(size)[name]
+    radius, cohesion, s, start, steps, mu = (c[k] for k in ("R", "cohesion", "s_ff", "start", "steps", "mu"))
+    extra = {k: v for k, v in c.items() if k not in ("R", "cohesion", "s_ff", "start", "steps", "mu")}
+    t0 = time.perf_counter()  # the cost counts the relaxation of a random start
     data = "drop.data"
     if start == "random":
         data = str(relaxed_drop(work / "relax", radius).relative_to(work))
     every = 100
     variables = {"R": radius, "s": s, "cohesion": cohesion, "steps": steps, "every": every, "equil": 0,
-                 "scale": VDW_SCALE, "dump": "drop.dump", "data": data, "start": "data" if start == "random" else "lattice", "mu": mu, **extra}
-    row = {"name": name, "R_set": radius, "cohesion": cohesion, "s_ff": s, "start": start, "steps": steps, "mu": mu, "every": every,
-           "eos": extra.get("eos", "vdw"), "equil": extra.get("equil", 0), "mueq": extra.get("mueq", ""),
+                 "scale": VDW_SCALE, "dump": "drop.dump", "data": data, "start": "data" if start == "random" else "lattice",
+                 "mu": mu, **extra, **inputs_var("surface_tension.lmp")}
+    row = {"name": name, "R_set": radius, "cohesion": cohesion, "s_ff": s, "start": start, "steps": steps, "mu": mu,
+           "every": every, "eos": extra.get("eos", "vdw"), "equil": extra.get("equil", 0), "mueq": extra.get("mueq", ""),
            "cores": cores()}
-    work.mkdir(parents=True, exist_ok=True)
-    deck = work / "surface_tension.lmp"  # a snapshot of the deck as run
-    shutil.copyfile(PATHS.inputs / "surface_tension.lmp", deck)
+    deck = copy_deck("surface_tension.lmp", work)
     with Timer() as t:
         try:
             run_deck(deck, work, variables=variables)
             status = "ok"
         except Exception as exc:  # a failed run is a result
             status = f"failed: {exc}"
-    row["wall_s"] = t.seconds
+    row["wall_s"] = t.seconds + (t.t0 - t0)
     if status == "ok":
         try:
             res, rc, prof = analyze(work / "drop.dump", radius)
             row.update(res)
             if res["largest_cluster_fraction"] < 0.95:
                 status = f"drop broke up (largest cluster {res['largest_cluster_fraction']:.2f} of the fluid)"
-            with open(PATHS.results / "sigma_profiles.csv", "a", newline="", encoding="utf-8") as fh:
-                w = csv.writer(fh)
-                for r_, n_ in zip(rc, prof):
-                    w.writerow([name, f"{r_:.3f}", f"{n_:.4f}"])
+            write_csv(work / "profiles.csv", [{"name": name, "r": f"{r_:.3f}", "n": f"{n_:.4f}"}
+                                              for r_, n_ in zip(rc, prof)])
         except Exception as exc:
             status = f"analysis failed: {exc}"
+    if status == "ok" and radius >= SHELLS_FROM_R and float(extra.get("equil", 0)) > 0:
+        r_drop = float(row["radius"])
+        edges = [e for e in (0.0, 1.5, 2.5, 3.5) if e < r_drop - 1.6] + [r_drop - 1.5]  # literal: shells, h
+        write_csv(work / "shells.csv", [{"name": name, "s_ff": s, "R": f"{r_drop:.3f}", "r_lo": f"{lo:.2f}",
+                                         "r_hi": f"{hi:.2f}", "particles": n, "pressure": f"{p:.5f}"}
+                                        for lo, hi, p, n in shell_pressures(work / "drop.dump", edges)])
     from pfsph.dumpio import open_dump
 
     try:
@@ -206,25 +264,5 @@ def run_case(name: str) -> None:
     except Exception:
         row["particles"] = ""
     row["status"] = status
-    TABLE.append(row)
+    table.append(row)
     print(name, {k: row[k] for k in row if k in ("sigma", "sigma_rv15", "dP", "wall_s", "status")}, flush=True)
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--only", nargs="*", help="case names to run (default: all)")
-    p.add_argument("--list", action="store_true")
-    args = p.parse_args(argv)
-    if args.list:
-        for k, v in CASES.items():
-            print(k, v, "done" if TABLE.done(k) else "")
-        return 0
-    for name in args.only or CASES:
-        if TABLE.done(name):
-            continue
-        run_case(name)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

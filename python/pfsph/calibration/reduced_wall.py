@@ -1,11 +1,10 @@
 """The reduced rough wall on a run: particle counts, and a sliding drop on the full and on the reduced wall.
 
-    .venv/bin/python calibration/reduced_wall.py [--only NAME ...] [--list]
-    pfsph campaign run reduced-wall [--list]
+    pfsph campaign reduced-wall smoke|laptop
 
 ``pfsph.scene.rough_wall`` keeps, by default, only the wall within one kernel support (plus a margin
 from the grid) of where fluid can be (``depth=1``); ``depth=None`` fills every column down to
-``thickness`` below the lowest point, as before.  This driver appends to
+``thickness`` below the lowest point, as before.  The campaign ``reduced-wall`` writes, at the laptop size,
 ``results/roughness/reduced_wall.csv``:
 
 * ``paper-wall-full``, ``paper-wall-depth1``, ``paper-wall-depth2``: the paper's 128 x 64 h rough wall
@@ -32,31 +31,28 @@ every 100 steps, from the thermo output; x less the shift), of the fluid positio
 (``dpos_<step>``, full precision, from the restart files, minimum image in x and y; ``final_dpos_max``
 at the last step) and of the simulated time.
 
-Rows already in the table are not run again.  Run folders go to ``runs/roughness/<name>/`` of the
-checkout (not committed).  The machine is shared: seconds per step are those of one core with other
-jobs beside it.
+A case other than the full wall runs after the full wall of its case and economy (:func:`needs`) and reads
+its track from the full wall's folder beside its own.  The smoke size (CI) runs one case on an 8 x 8 h wall,
+briefly: the full and the reduced wall, two ranks and the economy.  The machine is shared: seconds per
+step are those of one core with other jobs beside it.
 """
 
 from __future__ import annotations
 
-import argparse
 import re
 import resource
-import shutil
-import sys
 from pathlib import Path
 
 import numpy as np
 
 from pfsph import scene
-from pfsph.campaign import CampaignPaths, ResultsTable, Timer, cores
+from pfsph.calibration import copy_deck, inputs_var
+from pfsph.campaign import ResultsTable, Timer, cores
 from pfsph.lammps_log import loop_summaries, read_thermo
 from pfsph.params import PAPER, S_SF_FOR_PAPER_THETA
 
-ROOT = CampaignPaths.beside(__file__).root
-PATHS = CampaignPaths(root=ROOT, name="roughness")  # results/roughness/; runs under runs/roughness/
-TABLE = "reduced_wall.csv"
-
+SIZES = ("smoke", "laptop")
+DECKS = ("sliding_drop.lmp",)
 PAPER_WALL = {"lx": 128.0, "ly": 64.0, "hurst": 0.75, "rms": 1.0, "seed": 3}
 PAPER_DEPTHS = {"full": None, "depth1": 1.0, "depth2": 2.0}
 
@@ -64,7 +60,6 @@ SLIDE_WALL = {"lx": 16.0, "ly": 16.0, "hurst": 0.5, "rms": 0.4, "seed": 1}
 SLIDE_DROP = {"radius": 2.0, "gap": 0.5}
 SLIDE_VARS = {"alpha": 90, "mu": 0.1, "s_sf": S_SF_FOR_PAPER_THETA[80.0], "eq": 200, "land": 800, "settle": 500,
               "hold": 0, "tilt": 500, "steps": 2000, "every": 100, "check": "yes"}
-STEPS = sum(SLIDE_VARS[k] for k in ("eq", "land", "settle", "hold", "tilt", "steps"))
 CASES = {"paperg": PAPER.g_sliding, "g0.002": 0.002, "g0.0005": 0.0005}
 #: wall -> kept depth, the shift of the whole scene in x (h) and the MPI ranks of the run
 WALLS = {"full": (None, 0.0, 1), "reduced": (1.0, 0.0, 1), "tworanks": (None, 0.0, 2), "shifted": (None, 0.1, 1)}
@@ -75,6 +70,18 @@ SLIDES = [("paperg", "full", "no"), ("paperg", "reduced", "no"), ("paperg", "two
           ("paperg", "shifted", "no"), ("paperg", "full", "yes"), ("paperg", "reduced", "yes"),
           ("g0.002", "full", "no"), ("g0.002", "reduced", "no"), ("g0.002", "tworanks", "no"),
           ("g0.002", "shifted", "no"), ("g0.0005", "full", "no")]
+#: the sizes: the sliding scene (wall, drop, deck variables, restart interval), its runs and the paper walls
+GRIDS = {
+    "laptop": {"wall": SLIDE_WALL, "drop": SLIDE_DROP, "vars": SLIDE_VARS, "restart_every": RESTART_EVERY,
+               "slides": SLIDES, "paper": PAPER_DEPTHS},
+    # CI: the chain, not the physics (an 8 x 8 h wall, R = 1.5 h, 800 steps)
+    "smoke": {"wall": {**SLIDE_WALL, "lx": 8.0, "ly": 8.0}, "drop": {"radius": 1.5, "gap": 0.5},
+              "vars": {**SLIDE_VARS, "eq": 100, "land": 300, "settle": 100, "tilt": 100, "steps": 200},
+              "restart_every": 400,
+              "slides": [("g0.002", "full", "no"), ("g0.002", "reduced", "no"), ("g0.002", "tworanks", "no"),
+                         ("g0.002", "full", "yes")],
+              "paper": {}},
+}
 
 READ_RESTART = """read_restart ${f}
 write_dump all custom ${out} id type x y z vx vy vz modify format float %.17g sort id
@@ -86,22 +93,63 @@ def slide_name(case, wall, economy) -> str:
     return f"slide-{case}-{wall}-economy-{economy}"
 
 
-def names() -> list[str]:
-    return [f"paper-wall-{k}" for k in PAPER_DEPTHS] + [slide_name(*run) for run in SLIDES]
+def total_steps(size: str) -> int:
+    v = GRIDS[size]["vars"]
+    return sum(v[k] for k in ("eq", "land", "settle", "hold", "tilt", "steps"))
 
 
-def paper_rows() -> list[dict]:
-    """The 128 x 64 h wall, full and reduced: counts and build time."""
-    rows = []
-    for key, depth in PAPER_DEPTHS.items():
-        with Timer() as t:
-            w = scene.rough_wall(**PAPER_WALL, depth=depth)
-        rows.append({"name": f"paper-wall-{key}", "kind": "scene", **_wall_columns(PAPER_WALL, depth),
-                     "fluid": 0, "wall": w.n_wall, "particles": w.n_wall,
-                     "full_wall": w.metadata["measured"]["full_wall"],
-                     "wall_fraction": w.n_wall / w.metadata["measured"]["full_wall"],
-                     "steps": 0, "wall_s": t.seconds, "cores": cores()})
-    return rows
+def cases(size: str) -> dict:
+    """``{name: setup}``: the paper walls (a scene, its depth) and the sliding runs (case, wall, economy, the
+    scene and the deck variables), in the order they run; each run after the full wall of its group."""
+    spec = GRIDS[size]
+    out = {f"paper-wall-{k}": {"kind": "scene", **PAPER_WALL, "depth": depth} for k, depth in spec["paper"].items()}
+    for case, which, economy in spec["slides"]:
+        depth, shift, ranks = WALLS[which]
+        out[slide_name(case, which, economy)] = {
+            "kind": "run", "case": case, "wall_kind": which, "economy": economy, "g": CASES[case], "depth": depth,
+            "shift_x": shift, "ranks": ranks, **spec["wall"], **spec["drop"], **spec["vars"],
+            "restart_every": spec["restart_every"]}
+    return out
+
+
+def needs(size: str, name: str) -> list[str]:
+    """The cases ``name`` reads: a run other than the full wall compares with the full wall of its group."""
+    c = cases(size)[name]
+    if c["kind"] != "run" or c["wall_kind"] == "full":
+        return []
+    return [slide_name(c["case"], "full", c["economy"])]
+
+
+def ranks(size: str, name: str) -> int:
+    """MPI ranks of the case (the rule's threads)."""
+    return int(cases(size)[name].get("ranks", 1))
+
+
+def run_case(size: str, name: str, work: Path, table: ResultsTable) -> None:
+    c = cases(size)[name]
+    if c["kind"] == "scene":
+        key = name.removeprefix("paper-wall-")
+        table.append(paper_row(key, GRIDS[size]["paper"][key]))
+        return
+    row, this = slide(size, c["case"], c["wall_kind"], c["economy"], work)
+    if c["wall_kind"] != "full":
+        reference = track(size, c["case"], "full", c["economy"], work.parent / needs(size, name)[0])
+        if reference is None:
+            raise RuntimeError(f"{name}: the full wall's run {needs(size, name)[0]} has no track beside {work}")
+        row.update(compare(reference, this))
+    table.append(row)
+    print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()), flush=True)
+
+
+def paper_row(key: str, depth) -> dict:
+    """The 128 x 64 h wall, full or reduced to ``depth``: counts and build time."""
+    with Timer() as t:
+        w = scene.rough_wall(**PAPER_WALL, depth=depth)
+    return {"name": f"paper-wall-{key}", "kind": "scene", **_wall_columns(PAPER_WALL, depth),
+            "fluid": 0, "wall": w.n_wall, "particles": w.n_wall,
+            "full_wall": w.metadata["measured"]["full_wall"],
+            "wall_fraction": w.n_wall / w.metadata["measured"]["full_wall"],
+            "steps": 0, "wall_s": t.seconds, "cores": cores()}
 
 
 def _wall_columns(wall, depth):
@@ -114,29 +162,26 @@ def _cpu_children() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def slide(case: str, which: str, economy: str) -> tuple[dict, dict]:
-    """One sliding-drop run: its row (counts, cost, fluid in the wall) and its track."""
+def slide(size: str, case: str, which: str, economy: str, work: Path) -> tuple[dict, dict]:
+    """One sliding-drop run in ``work``: its row (counts, cost, fluid in the wall) and its track."""
     from pfsph.run import run_deck
 
+    spec = GRIDS[size]
     name = slide_name(case, which, economy)
-    depth, shift, ranks = WALLS[which]
-    work = ROOT / "runs" / "roughness" / name
-    if work.exists():
-        shutil.rmtree(work)
-    work.mkdir(parents=True)
-    wall = scene.rough_wall(**SLIDE_WALL, depth=depth)
-    placed = scene.place_droplet(wall, scene.droplet(radius=SLIDE_DROP["radius"]), gap=SLIDE_DROP["gap"])
+    depth, shift, nranks = WALLS[which]
+    every, total = spec["restart_every"], total_steps(size)
+    wall = scene.rough_wall(**spec["wall"], depth=depth)
+    placed = scene.place_droplet(wall, scene.droplet(radius=spec["drop"]["radius"]), gap=spec["drop"]["gap"])
     placed.positions[:, 0] += shift
     placed.write(work / "slide.data")
-    deck = work / "sliding_drop.lmp"  # a snapshot: LAMMPS re-reads the deck at every jump
-    shutil.copyfile(PATHS.inputs / "sliding_drop.lmp", deck)
-    variables = {**SLIDE_VARS, "g": CASES[case], "data": "slide.data", "economy": economy,
-                 "restart_every": RESTART_EVERY, "prefix": "slide"}
+    deck = copy_deck("sliding_drop.lmp", work)
+    variables = {**spec["vars"], "g": CASES[case], "data": "slide.data", "economy": economy,
+                 "restart_every": every, "prefix": "slide", **inputs_var("sliding_drop.lmp")}
     cpu0 = _cpu_children()
     with Timer() as t:
-        run_deck(deck, work, variables=variables, timeout=3000, nprocs=ranks)
+        run_deck(deck, work, variables=variables, timeout=3000, nprocs=nranks)
     core_s = _cpu_children() - cpu0
-    for step in range(RESTART_EVERY, STEPS + 1, RESTART_EVERY):
+    for step in range(every, total + 1, every):
         run_deck(_write(work / "read.lmp", READ_RESTART), work, params=None, log_name="log.read",
                  variables={"f": f"slide.{step}.restart", "out": f"state.{step}.txt"})
     log_text = (work / "log.lammps").read_text()
@@ -146,24 +191,25 @@ def slide(case: str, which: str, economy: str) -> tuple[dict, dict]:
     done = DONE_RE.search(log_text)
     thermo = _track(work / "log.lammps")
     row = {"name": name, "kind": "run", "case": case, "wall_kind": which,
-           **_wall_columns(SLIDE_WALL, depth), "economy": economy,
-           "radius": SLIDE_DROP["radius"], "gap": SLIDE_DROP["gap"], "g": CASES[case],
-           **{k: SLIDE_VARS[k] for k in ("alpha", "mu", "s_sf")},
+           **_wall_columns(spec["wall"], depth), "economy": economy,
+           "radius": spec["drop"]["radius"], "gap": spec["drop"]["gap"], "g": CASES[case],
+           **{k: spec["vars"][k] for k in ("alpha", "mu", "s_sf")},
            "fluid": placed.n_fluid, "wall": placed.n_wall, "particles": placed.n_fluid + placed.n_wall,
            "full_wall": wall.metadata["measured"]["full_wall"], "wall_fraction": wall.n_wall /
            wall.metadata["measured"]["full_wall"], "steps": steps, "wall_s": t.seconds, "loop_s": loop_s,
-           "s_per_step": loop_s / steps, "core_s": core_s, "cores": ranks * cores(),
+           "s_per_step": loop_s / steps, "core_s": core_s, "cores": nranks * cores(),
            "time_end": float(done.group(2)), "x_cm_end": float(done.group(3)),
            "x_cm_moved": float(done.group(3)) - float(thermo["xc"][0]), "shift_x": shift,
-           **fluid_in_wall(work / "slide.dump", depth, shift)}
-    return row, track(case, which, economy)
+           **fluid_in_wall(work / "slide.dump", spec["wall"], depth, shift)}
+    return row, track(size, case, which, economy, work)
 
 
-def track(case: str, which: str, economy: str) -> dict | None:
-    """The track of a finished run, from its folder (None if it has not run): thermo, the fluid's positions
-    every RESTART_EVERY steps (less the shift), the simulated time at the end, the box."""
-    work = ROOT / "runs" / "roughness" / slide_name(case, which, economy)
-    states = [work / f"state.{step}.txt" for step in range(RESTART_EVERY, STEPS + 1, RESTART_EVERY)]
+def track(size: str, case: str, which: str, economy: str, work: Path) -> dict | None:
+    """The track of a finished run, from its folder ``work`` (None if it has not run): thermo, the fluid's
+    positions every restart interval (less the shift), the simulated time at the end, the box."""
+    spec = GRIDS[size]
+    every, total = spec["restart_every"], total_steps(size)
+    states = [work / f"state.{step}.txt" for step in range(every, total + 1, every)]
     log = work / "log.lammps"
     if not (log.is_file() and all(p.is_file() for p in states)):
         return None
@@ -174,26 +220,26 @@ def track(case: str, which: str, economy: str) -> dict | None:
     thermo = _track(log)
     thermo["xc"] = thermo["xc"] - shift
     fluid = {}
-    for step, path in zip(range(RESTART_EVERY, STEPS + 1, RESTART_EVERY), states):
+    for step, path in zip(range(every, total + 1, every), states):
         atoms = np.loadtxt(path, skiprows=9)
         fluid[step] = atoms[atoms[:, 1] == scene.FLUID][:, 2:5] - [shift, 0.0, 0.0]
     return {"thermo": thermo, "states": fluid, "time_end": float(done.group(2)),
-            "lengths": np.array([SLIDE_WALL["lx"], SLIDE_WALL["ly"]])}
+            "lengths": np.array([spec["wall"]["lx"], spec["wall"]["ly"]])}
 
 
-def fluid_in_wall(dump: Path, depth, shift: float = 0.0) -> dict:
+def fluid_in_wall(dump: Path, wall: dict, depth, shift: float = 0.0) -> dict:
     """What the dumped frames say of fluid inside the wall: the lowest height of a fluid particle above the
     local surface s(x, y) in any frame (h; negative: inside the wall), the particles more than one layer
     spacing below s in the last frame and, for a reduced wall, the closest any fluid particle came to a wall
     particle the reduced wall leaves out (h)."""
     from scipy.spatial import cKDTree
 
-    full = scene.rough_wall(**SLIDE_WALL, depth=None)
+    full = scene.rough_wall(**wall, depth=None)
     lengths = full.lengths[:2]
     az = full.metadata["parameters"]["layer_spacing"]
     removed = None
     if depth is not None:
-        kept = {tuple(p) for p in np.round(scene.rough_wall(**SLIDE_WALL, depth=depth).positions, 9)}
+        kept = {tuple(p) for p in np.round(scene.rough_wall(**wall, depth=depth).positions, 9)}
         gone = np.array([p for p in full.positions if tuple(np.round(p, 9)) not in kept])
         removed = cKDTree(np.column_stack([np.mod(gone[:, :2], lengths), gone[:, 2]]), boxsize=[*lengths, 1e3])
     lowest, closest, below = np.inf, np.inf, 0
@@ -246,41 +292,3 @@ def compare(full: dict, other: dict) -> dict:
     row["final_dpos_max"] = row[f"dpos_{max(full['states'])}"]
     row["time_end_rel_diff"] = abs(full["time_end"] - other["time_end"]) / full["time_end"]
     return row
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--only", nargs="+", metavar="NAME", help="run only these rows")
-    p.add_argument("--list", action="store_true", help="list the rows, run nothing")
-    args = p.parse_args(argv)
-    wanted = set(args.only or names())
-    unknown = wanted - set(names())
-    if unknown:
-        p.error(f"unknown rows {sorted(unknown)}: choose from {names()}")
-    if args.list:
-        print("\n".join(names()))
-        return 0
-    table = ResultsTable(PATHS.results / TABLE)
-    for row in paper_rows() if any(n.startswith("paper") and n in wanted and not table.done(n)
-                                   for n in names()) else []:
-        if row["name"] in wanted and not table.done(row["name"]):
-            table.append(row)
-            print(f"{row['name']}: {row['wall']} wall particles")
-    for case, which, economy in SLIDES:
-        name = slide_name(case, which, economy)
-        if not (name in wanted and not table.done(name)):
-            continue
-        row, this = slide(case, which, economy)
-        if which != "full":
-            reference = track(case, "full", economy)
-            if reference is None:  # its row is there but its folder is gone: run it again for the comparison
-                _, reference = slide(case, "full", economy)
-            row.update(compare(reference, this))
-        table.append(row)
-        print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()),
-              flush=True)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
