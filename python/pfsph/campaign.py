@@ -1,26 +1,21 @@
-"""Resumable results tables of campaigns: one CSV row per finished run, with its cost.
+"""Results tables of campaigns: one CSV row per finished run, with its cost.
 
-A campaign case (:mod:`pfsph.calibration`, or a driver of ``calibration/*.py``) appends
-one row per run to ``results/<campaign>/<table>.csv``.  A row whose ``name`` is
-already in the table is not run again, so a campaign that was stopped resumes
-where it stopped and loses nothing it had finished.  Every row carries the cost
-of its run (``wall_s``, ``cores``, and whatever counts the driver adds).
-
-Run folders (dumps, logs) go to ``<campaign>/runs/<table>/<name>/`` beside the
-driver and are not committed; the tables are.
+A case of a calibration campaign (:mod:`pfsph.calibration`, run by Snakemake) appends its row(s) to a
+:class:`ResultsTable` in its run folder; the campaign's table is then written whole from the cases'
+records.  Every row carries the cost of its run (``wall_s``, ``cores``, and whatever counts the case
+adds).  The scripts of ``calibration/`` (figures and numbers from the tables) find the checkout's
+folders with :class:`CampaignPaths`.
 
 Examples
 --------
 ::
 
-    from pfsph.campaign import CampaignPaths, ResultsTable, Timer
+    from pfsph.campaign import ResultsTable, Timer
 
-    paths = CampaignPaths.beside(__file__)          # in calibration/sigma_slab.py
-    table = ResultsTable(paths.results / "sigma_slab.csv")
-    if not table.done("slab-s0.078"):
-        with Timer() as t:
-            ...                                      # run and measure
-        table.append({"name": "slab-s0.078", "wall_s": t.seconds, "cores": 1, ...})
+    table = ResultsTable(work / "rows.csv")           # in a case's run_case(size, name, work, table)
+    with Timer() as t:
+        ...                                           # run and measure
+    table.append({"name": "slab-s0.078", "wall_s": t.seconds, "cores": 1, ...})
 
 ``pfsph campaign status`` sums the tables up (:func:`summary`).
 """

@@ -16,7 +16,7 @@ Examples
     pfsph bench --cells 8 --ranks 1
     pfsph campaign status results/
     pfsph campaign contact-angle smoke
-    pfsph campaign run sigma --list
+    pfsph campaign run report
     pfsph campaign classify runs/x/log.lammps --exit-code 0   # stable, inaccurate or failed, and why
     pfsph plot convergence                # error against cost from results/*.csv (make figures)
 
@@ -904,7 +904,7 @@ def build_parser():
     q.add_argument("--json", help="also write the summaries here")
     q.set_defaults(func=_cmd_campaign_status)
     q = cs.add_parser("run", help=f"run a driver of {DRIVER_FOLDER}/ from the checkout's root with this python",
-                      epilog=f"Example: pfsph campaign run sigma --only R4.0-shared-lattice. Drivers: the .py files of "
+                      epilog=f"Example: pfsph campaign run report. Drivers: the .py files of "
                              f"{DRIVER_FOLDER}/.")
     q.add_argument("driver", nargs="?", metavar="DRIVER",
                    help="driver name, e.g. contact-angle or contact_angle; without one: list the drivers")

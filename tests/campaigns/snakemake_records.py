@@ -68,7 +68,7 @@ def jobs_in_log(log_text):
 COST_COLUMNS = {"wall_s", "lammps_wall_s", "core_hours", "particle_steps_per_core_s", "host", "slurm_job_id",
                 "attempts", "resumed_from_step", "steps_run", "log", "dumps", "logs",
                 # the calibration campaigns' cost: per run, or per case where a case has a row per stage
-                "wall_s_case", "core_s", "core_s_case", "core_seconds", "loop_s", "s_per_step"}
+                "wall_s_case", "core_s", "core_s_case", "core_seconds", "loop_s", "s_per_step", "run_wall_s", "run_core_s"}
 
 
 def provenance(key):

@@ -141,24 +141,28 @@ def smoke_run(tmp_path_factory):
     return directory, time.perf_counter() - t0
 
 
+def positional(path):
+    """An extra table (curves, frames, profiles: rows without a unique name) as {row number: row}."""
+    lines = Path(path).read_text().splitlines()
+    return {k: dict(zip(lines[0].split(","), line.split(","))) for k, line in enumerate(lines[1:])} if lines else {}
+
+
 @pytest.mark.slow
 def test_smoke_reproduces_the_committed_smoke_tables(smoke_run):
     directory, seconds = smoke_run
     results = directory / CONFIG["results"]
-    for rel in smoke_tables():
-        committed = ROOT / "results" / rel
-        assert committed.is_file(), f"{committed}: the committed smoke table (pfsph campaign calibration smoke)"
-        ran = results / rel
-        if rel.endswith(("gr_smoke.csv", "msd_smoke.csv", "shear_smoke.csv", "_frames.csv")):
-            a, b = ran.read_text().splitlines(), committed.read_text().splitlines()
-            assert len(a) == len(b) and a[0] == b[0], rel
-            same_tables({k: dict(zip(a[0].split(","), r.split(","))) for k, r in enumerate(a[1:])},
-                        {k: dict(zip(b[0].split(","), r.split(","))) for k, r in enumerate(b[1:])}, 1e-9)
-            continue
-        same_tables(read_table(ran), read_table(committed), 1e-9)
-        for row in read_table(ran).values():  # every row: its cost, its campaign and case
-            assert row.get("wall_s") or row.get("wall_s_case"), (rel, row["name"])
-            assert row["cores"] and row["campaign"] and row["size"] == "smoke" and row["case"], (rel, row["name"])
+    for name in CONFIG["calibration"]:
+        spec = cal.tables(CONFIG, name, "smoke")
+        for rel in (spec["table"], *spec["extra"].values()):
+            assert (ROOT / "results" / rel).is_file(), f"{rel}: the committed smoke table (pfsph campaign calibration smoke)"
+        ran = read_table(results / spec["table"])
+        same_tables(ran, read_table(ROOT / "results" / spec["table"]), 1e-9)
+        assert set(ran) >= set(cal.cases(name, "smoke")) or name in ("contact-angle", "low-angles"), name
+        for row in ran.values():  # every row: its cost, its campaign and case
+            assert row.get("wall_s") or row.get("wall_s_case"), (name, row["name"])
+            assert row["cores"] and row["campaign"] == name and row["size"] == "smoke" and row["case"], (name, row)
+        for rel in spec["extra"].values():
+            same_tables(positional(results / rel), positional(ROOT / "results" / rel), 1e-9)
     print(f"calibration smoke: {seconds:.0f} s")
 
 
@@ -177,7 +181,8 @@ def test_a_killed_calibration_resumes_without_running_finished_cases(tmp_path, s
     assert proc.wait(timeout=60) != 0
     out.close()
     done = {p.parent.name for p in (tmp_path / CONFIG["runs"]).glob("*/smoke/*/record.json")}
-    assert 2 <= len(done) < sum(len(cal.cases(n, "smoke")) for n in cal.CAMPAIGNS)
+    # a case that wrote its record as the signal came is incomplete to Snakemake, which removes the record
+    assert 1 <= len(done) < sum(len(cal.cases(n, "smoke")) for n in cal.CAMPAIGNS)
     res = campaign(tmp_path)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     logs = sorted((tmp_path / ".snakemake" / "log").glob("*.snakemake.log"), key=lambda p: p.stat().st_mtime)

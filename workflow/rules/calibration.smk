@@ -1,5 +1,6 @@
-# The calibration campaigns (pfsph.calibration): sigma slab, contact angles, low angles, the film map, the
-# stability map, the convergence sequences and the structure of the fluid at rest.
+# The calibration campaigns (pfsph.calibration.CAMPAIGNS): free drops and slabs (sigma), contact angles, low
+# angles, the film map, the stability map, the convergence sequences, the structure of the fluid at rest and
+# the reduced rough wall.
 #
 #   case (one per case of the size) ──▶ table (the size's table, and its extra tables)
 #

@@ -1,5 +1,6 @@
-"""Surface tension of free drops (paper section 3.1, Fig. 2): sigma vs R, r_v, start, cohesion; the campaign
-``sigma-drop``.
+"""Surface tension of free drops (paper section 3.1, Fig. 2): sigma vs R, r_v, start and cohesion.
+
+The campaign ``sigma-drop``:
 
     pfsph campaign sigma-drop smoke|laptop
 

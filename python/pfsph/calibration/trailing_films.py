@@ -5,7 +5,7 @@
 The paper takes the initial film of its prewetted walls "by probing the film left behind in the
 simulations with initially dry conditions" (section 5; 0.3-0.5 h, Fig. 13).  The inclined campaign's rule
 ``trailing_film`` (workflow/rules/sliding.smk) measures that film on the dump of each dry sliding run
-(``runs/inclined/<size>/sliding/<key>/sliding.dump``, its ``run.json``) with
+(``runs/inclined/<size>/sliding/<key>/``: its dumps, the last attempt's for the last frames, and its ``run.json``) with
 :class:`pfsph.analysis.film.FilmAnalysis` (``python -m pfsph.calibration.trailing_films RUN_DIR --json
 RECORD``), and ``trailing_films_table`` writes ``results/films/trailing_films_<size>.csv``:
 
@@ -65,17 +65,30 @@ def measure(dump: Path, cell: float, film_height: float, frames=None):
     return run.run(frames=frames)
 
 
+def dumps_of(folder: Path) -> list[Path]:
+    """The run's dumps in the order they were written: ``sliding.dump``, then each resumed attempt's
+    ``sliding.from<step>.dump`` (a run killed before its dump started has only those)."""
+    import re
+
+    resumed = sorted(Path(folder).glob("sliding.from*.dump"),
+                     key=lambda p: int(re.search(r"from(\d+)", p.name).group(1)))
+    first = [Path(folder) / "sliding.dump"] if (Path(folder) / "sliding.dump").is_file() else []
+    return first + resumed
+
+
 def analyze(folder: Path) -> dict:
-    """The row of one dry run: its parameters, the film at the last frame, late and at the start."""
+    """The row of one dry run: its parameters, the film at the last frame and late (the last attempt's dump)
+    and at the start (the first dump)."""
     meta = json.loads((folder / "run.json").read_text()) if (folder / "run.json").is_file() else {}
-    dump = folder / "sliding.dump"
+    dumps = dumps_of(folder)
+    dump = dumps[-1]
     from pfsph.dumpio import open_dump
 
     n_frames = len(open_dump(dump).trajectory)
     late = list(range(max(0, int(n_frames * (1 - LATE))), n_frames))
     with Timer() as t:
         main = measure(dump, CELL, FILM_HEIGHT).results
-        row = {"name": folder.name, "dump": f"{folder.name}/sliding.dump", "frames": n_frames,
+        row = {"name": folder.name, "dump": f"{folder.name}/{dump.name}", "frames": n_frames,
                **{k: meta.get(k) for k in ("R", "theta0", "s_sf", "alpha", "mu", "fluid_particles")},
                "cell": CELL, "film_height": FILM_HEIGHT, "max_height": MAX_HEIGHT, "leak_depth": LEAK_DEPTH}
         keys = ("film_fraction", "coverage", "mean_thickness", "median_thickness", "max_thickness", "trail_fraction",
@@ -83,8 +96,9 @@ def analyze(folder: Path) -> dict:
         for k in keys:
             row[k] = float(main[k][-1])
             row[f"{k}_late"] = float(np.nanmean(main[k][late])) if np.isfinite(main[k][late]).any() else float("nan")
-        row["film_fraction_start"] = float(main.film_fraction[0])
-        row["mean_thickness_start"] = float(main.mean_thickness[0])
+        start = main if dump == dumps[0] else measure(dumps[0], CELL, FILM_HEIGHT, frames=[0]).results
+        row["film_fraction_start"] = float(start.film_fraction[0])
+        row["mean_thickness_start"] = float(start.mean_thickness[0])
         row["n_film"] = int(main.n_film[-1])
         row["n_leak"] = int(main.n_leak[-1])
         row["n_leak_max"] = int(main.n_leak.max())
@@ -113,8 +127,9 @@ def record(folder: Path, out: Path) -> dict:
     """Measure the run in ``folder`` and write its record ``out`` (JSON, the shape of
     :func:`pfsph.calibration.run`'s: ``rows`` and no extra tables), atomically."""
     folder = Path(folder)
-    if not (folder / "sliding.dump").is_file():
-        raise MissingFileError(f"no sliding.dump in {folder}: the dry sliding run has not written its dump")
+    if not dumps_of(folder):
+        raise MissingFileError(f"no sliding.dump nor sliding.from<step>.dump in {folder}: the dry sliding run "
+                               "has not written its dump")
     row = analyze(folder)
     rec = {"case": folder.name, "rows": [row], "extra": {}}
     out = Path(out)
