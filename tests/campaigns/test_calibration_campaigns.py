@@ -226,3 +226,38 @@ def test_table_merge_replaces_only_the_rows_of_the_cases_run_again(tmp_path):
     assert [(r["name"], r["x"]) for r in cal.ResultsTable(old).rows()] == [("a@1", "1"), ("b@1", "20"), ("c@1", "4")]
     cal.table([rec], old)
     assert [r["name"] for r in cal.ResultsTable(old).rows()] == ["b@1"]
+
+
+@pytest.mark.slow
+def test_a_film_case_killed_mid_run_resumes_from_its_restart_file(tmp_path):
+    """The film map's case through pfsph.run.run_resumable: SIGTERM once the first restart file is written,
+    then the same command again goes on from the newest restart file (attempts 2) and gives the row of an
+    uninterrupted run (5 %: the neighbour lists are rebuilt at the restart)."""
+    case = "ssf0.06_T0.5"
+
+    def command(work):
+        return [sys.executable, "-m", "pfsph.calibration", "run", "film-map", "smoke", case, "--workdir", str(work),
+                "--json", str(work / "record.json"), "--inputs", str(ROOT / "inputs")]
+
+    whole = tmp_path / "whole"
+    assert subprocess.run(command(whole), capture_output=True, text=True, timeout=300).returncode == 0
+    reference = json.loads((whole / "record.json").read_text())["rows"][0]
+    for trial in range(3):  # the smoke film runs 1200 steps in about 1.5 s: the kill can come too late
+        work = tmp_path / f"killed{trial}"
+        proc = subprocess.Popen(command(work), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                start_new_session=True)
+        while proc.poll() is None and not list(work.glob("film.*.restart")):
+            time.sleep(0.002)
+        time.sleep(0.1)  # a restart file cut short by the kill is skipped for the one before (here: none)
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGTERM)
+            assert proc.wait(timeout=60) != 0
+            break
+    else:
+        pytest.skip("the smoke film finished before the kill in 3 trials")
+    assert not (work / "record.json").exists()
+    res = subprocess.run(command(work), capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    row = json.loads((work / "record.json").read_text())["rows"][0]
+    assert int(row["attempts"]) == 2 and int(row["resumed_from_step"]) >= 400, row
+    same_tables({case: reference}, {case: row}, 0.05)

@@ -37,12 +37,12 @@ import csv
 import json
 import re
 import resource
-import shutil
+import time
 from pathlib import Path
 
 from pfsph import params
 from pfsph.calibration import copy_deck, inputs_var
-from pfsph.campaign import ResultsTable, Timer, cores
+from pfsph.campaign import ResultsTable, cores
 from pfsph.errors import UsageError
 
 DECK = "film_stability.lmp"
@@ -106,10 +106,6 @@ def _cpu_children() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _restart_step(path: Path) -> int:
-    return int(re.search(r"\.(\d+)\.restart$", path.name).group(1))
-
-
 def _resume_order(path: Path) -> int:
     """0 for the first run's log or dump, the step it resumed from for a resumed run's (``*.from<step>.*``)."""
     m = re.search(r"\.from(\d+)\.", path.name)
@@ -155,8 +151,7 @@ def run_case(size: str, name: str, work: Path, table: ResultsTable) -> None:
     run_one(size, point, table, work, frames=work / "frames.csv")
 
 
-def run_one(size: str, p: dict, table: ResultsTable, work: Path, frames: Path | None = None,
-            timeout: float = 7200) -> dict:
+def run_one(size: str, p: dict, table: ResultsTable, work: Path, frames: Path | None = None) -> dict:
     """Run (or resume) in ``work``, classify and tabulate the point ``p`` of ``size``; returns its row.
 
     ``frames``: the frames table (CSV, :func:`write_frames`; default none).
@@ -164,44 +159,39 @@ def run_one(size: str, p: dict, table: ResultsTable, work: Path, frames: Path | 
     from pfsph.analysis.film_stability import analyze_run
     from pfsph.dumpio import data_atom_count
     from pfsph.lammps_log import last_step_time
-    from pfsph.run import LammpsRunError, run_deck
+    from pfsph.decks import include_path
+    from pfsph.run import LammpsRunError, run_resumable
 
     spec = GRIDS[size]
     work = Path(work)
     data = work / "film.data"
     logs = list(work.glob("log*.lammps")) if work.is_dir() else []
     finished = data.is_file() and any("FILM DONE at step" in q.read_text(errors="replace") for q in logs)
-    restarts = sorted(work.glob("film.*.restart"), key=_restart_step) if work.is_dir() else []
-    if not finished and (not restarts or not data.is_file()):  # a fresh start
-        for old in (work.glob("film*") if work.is_dir() else ()):
-            shutil.rmtree(old) if old.is_dir() else old.unlink()
-        for old in ("cost.json", *(q.name for q in logs)):
-            (work / old).unlink(missing_ok=True)
+    if not data.is_file():  # a fresh start (a killed attempt's folder keeps its scene, deck and restart files)
         data = make_scene(work, spec["box"], spec["lz"], p["thickness"], seed=p.get("seed", SEED))
-        restarts = []
     deck = work / DECK  # a snapshot: LAMMPS re-reads the deck at every jump
     if not deck.is_file():
         copy_deck(DECK, work)
-    variables = {**spec["vars"], **inputs_var(DECK), "data": data.name, "s_sf": p["s_sf"], "mu": MU, "g": G,
+    variables = {**spec["vars"], **inputs_var(DECK), "params": str(include_path("calibrated")), "data": str(data), "s_sf": p["s_sf"], "mu": MU, "g": G,
                  "seed": p.get("seed", SEED) + 1, "prefix": "film"}
-    resumed = None
-    log_name = "log.lammps"
-    if restarts and not finished:
-        resumed = _restart_step(restarts[-1])
-        variables["restart"] = restarts[-1].name
-        log_name = f"log.from{resumed}.lammps"
-    exit_code, output = 0, ""
-    cost_file = work / "cost.json"
+    exit_code, output, resumed = 0, "", None
+    cost_file = work / "cost.json"  # the CPU time of every attempt (run_resumable counts their wall time)
     cost = json.loads(cost_file.read_text()) if cost_file.is_file() else {"wall_s": 0.0, "core_s": 0.0, "attempts": 0}
     if not finished:  # a run whose LAMMPS part finished (its row lost) is only measured again
-        cpu0 = _cpu_children()
-        with Timer() as t:
-            try:
-                output = run_deck(deck, work, variables=variables, timeout=timeout, log_name=log_name).output
-            except LammpsRunError as exc:
-                exit_code, output = 1, str(exc)
-        cost = {"wall_s": cost["wall_s"] + t.seconds, "core_s": cost["core_s"] + _cpu_children() - cpu0,
-                "attempts": cost["attempts"] + 1}
+        cpu0, t0 = _cpu_children(), time.perf_counter()
+        lines = []
+        try:
+            # resumes from the newest restart file a killed attempt left, in pfsph.run's one runner
+            record = run_resumable(deck, work, variables, restart_glob="film.*.restart",
+                                   total_steps=int(spec["vars"]["relax"]) + int(spec["vars"]["steps"]),
+                                   keep=("setup.json", "rows.csv", "frames.csv", "cost.json", DECK, data.name),
+                                   echo=lambda text, end="\n": lines.append(text))
+            resumed = record["resumed_from_step"]
+            cost.update(wall_s=record["wall_s"], attempts=record["attempts"])
+        except LammpsRunError as exc:
+            exit_code, output = 1, str(exc)
+            cost.update(wall_s=cost["wall_s"] + time.perf_counter() - t0, attempts=cost["attempts"] + 1)
+        cost["core_s"] += _cpu_children() - cpu0
         cost_file.write_text(json.dumps(cost) + "\n")
     logs = sorted(work.glob("log*.lammps"), key=_resume_order)  # the first run's, then each resume's
     dumps = sorted((d for d in work.glob("film*.dump") if not d.name.endswith(".joined.dump")), key=_resume_order)
