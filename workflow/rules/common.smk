@@ -11,7 +11,8 @@ PY = sys.executable                            # the environment that runs snake
 PFSPH = str(Path(sys.executable).parent / "pfsph")
 PARAMS = ROOT / "inputs" / "params_calibrated.lmp"
 #: the blocks the decks include (${inputs}/...): a changed block changes the run, as a changed deck does
-DECK_BLOCKS = [ROOT / "inputs" / "pfsph_model.lmp", ROOT / "inputs" / "start_or_resume.lmp"]
+DECK_BLOCKS = [ROOT / "inputs" / name for name in ("pfsph_model.lmp", "start_or_resume.lmp", "wall_economy.lmp",
+                                                  "wall_economy_report.lmp")]
 # one path convention for every rule: runs under <runs>/<campaign>/<size>/, tables and figures under
 # <results>/<campaign>/ (config/config.yaml runs, results), relative to snakemake's --directory
 RUNS_ROOT = config["runs"]
