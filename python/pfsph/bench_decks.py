@@ -1,8 +1,9 @@
 """What a deck's wall costs: the sessile and critical decks on a small and a large wall, with and without
 the wall economy (``inputs/wall_economy.lmp``, the decks' default).
 
-The held-out case of the decks-as-cheap-as-the-benchmark work: a lattice drop of R = 2 h, 0.5 h above a flat
-1 h wall of 12 x 12 h and of 48 x 48 h (8.4 k and 130 k wall particles), the calibrated set.
+The held-out case of the decks-as-cheap-as-the-benchmark work: a lattice drop of R = 2 h above a flat 1 h wall
+of 12 x 12 h and of 48 x 48 h (8.4 k and 130 k wall particles), the calibrated set; 0.5 h above it for the
+sessile deck (it lands during the ramp), on it for the critical deck (as the inclined smoke campaign).
 
 * ``sessile``: ``inputs/sessile_drop.lmp`` at s_sf = 0.035 (80 deg), 1,200 steps: eq 200, ramp 400, settle
   200, one hold of 400;
@@ -55,14 +56,18 @@ FIELDS = ["deck", "wall", "economy", "round", "fluid", "wall_particles", "steps"
           "runs", "cpu"]
 
 
+GAP = {"sessile": 0.5, "critical": 0.0}
+
+
 def scenes(folder: Path) -> dict:
-    """``{wall edge: data file}``: the drop above each wall."""
+    """``{(deck, wall edge): (data file, fluid, wall particles)}``: the drop above each wall."""
     out = {}
-    for edge in WALLS:
-        wall = scene.flat_wall(edge, edge, thickness=1.0, lz=2 * RADIUS + 6.0)
-        placed = scene.place_droplet(wall, scene.droplet(radius=RADIUS, placement="lattice"), gap=0.5)
-        out[edge], _ = placed.write(folder / f"R{RADIUS:g}_wall{edge:g}.data")
-        out[edge] = (out[edge], placed.n_fluid, placed.n_wall)
+    for deck, gap in GAP.items():
+        for edge in WALLS:
+            wall = scene.flat_wall(edge, edge, thickness=1.0, lz=2 * RADIUS + 6.0)
+            placed = scene.place_droplet(wall, scene.droplet(radius=RADIUS, placement="lattice"), gap=gap)
+            path, _ = placed.write(folder / f"{deck}_R{RADIUS:g}_wall{edge:g}.data")
+            out[deck, edge] = (path, placed.n_fluid, placed.n_wall)
     return out
 
 
@@ -97,7 +102,7 @@ def measure(decks, repeats: int, folder: Path) -> list[dict]:
     rows = []
     for r in range(repeats):
         for deck, edge, economy in rounds_order(keys, r):
-            path, fluid, wall = data[edge]
+            path, fluid, wall = data[deck, edge]
             out = run_variant(deck, path, economy, folder / f"{deck}_{edge:g}_{economy}_{r}")
             rows.append({"deck": deck, "wall": f"{edge:g} x {edge:g}", "economy": economy, "round": r,
                          "fluid": fluid, "wall_particles": wall, **out, "cpu": cpu})

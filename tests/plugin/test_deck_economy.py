@@ -161,6 +161,15 @@ def test_critical_two_ranks_with_the_economy_equal_one(critical_runs, drop_data,
     assert pos < TOL and vel < TOL and onsets == critical_runs["no"][2], (pos, vel)
 
 
+def test_critical_deck_without_restart_files_runs_to_its_end(drop_data, tmp_path):
+    """restart_every = 0 (no restart files): the block logic's restart test must not divide by it."""
+    variables = {**CRITICAL_VARS, "restart_every": 0, "alpha_max": 30, "data": drop_data,
+                 "params": include_path("calibrated"), "inputs": CRITICAL.parent}
+    run = run_lammps(CRITICAL.read_text(), tmp_path, vars=variables, name="critical.lmp", timeout=300, check=False)
+    assert run.returncode == 0, run.log[-2000:]
+    assert not list(tmp_path.glob("critical.*.restart")) and "END step" in (tmp_path / "critical.onsets").read_text()
+
+
 @pytest.mark.slow
 def test_critical_runs_resumed_from_a_restart_agree_with_and_without_the_economy(critical_runs, critical_base,
                                                                                   drop_data, tmp_path):
