@@ -2,7 +2,7 @@
 the wall economy (``inputs/wall_economy.lmp``, the decks' default).
 
 The held-out case of the decks-as-cheap-as-the-benchmark work: a lattice drop of R = 2 h above a flat 1 h wall
-of 12 x 12 h and of 48 x 48 h (8.4 k and 130 k wall particles), the calibrated set; 0.5 h above it for the
+of 12 x 12 h and of 48 x 48 h (8.4 k and 133 k wall particles), the calibrated set; 0.5 h above it for the
 sessile deck (it lands during the ramp), on it for the critical deck (as the inclined smoke campaign).
 
 * ``sessile``: ``inputs/sessile_drop.lmp`` at s_sf = 0.035 (80 deg), 1,200 steps: eq 200, ramp 400, settle
