@@ -26,6 +26,7 @@ from conftest import deck, read_dump, read_dump_frames, run_lammps
 
 from pfsph import scene
 from pfsph.decks import find_deck, include_path
+from pfsph.params import S_SF_FOR_PAPER_THETA
 
 TOL = 1e-10
 BOX = (16.0, 8.0)
@@ -35,7 +36,8 @@ READ_RESTART = deck("read_restart.lmp")
 SESSILE_VARS = {"slist": "0.03 0.06", "eq": 20, "ramp": 100, "settle": 50, "hold": 100, "maxchunks": 2,
                 "every": 50, "final": 1}
 SESSILE_STEPS = 20 + 100 + 50 + 2 * 2 * 100
-CRITICAL_VARS = {"s_sf": 0.035, "g": 0.02, "eq": 20, "ramp": 100, "settle": 80, "hold": 50, "maxchunks": 1,
+CRITICAL_VARS = {"s_sf": S_SF_FOR_PAPER_THETA[80.0], "g": 0.02, "eq": 20, "ramp": 100, "settle": 80, "hold": 50,
+                 "maxchunks": 1,
                  "refblocks": 2, "block": 50, "dalpha": 30, "alpha_max": 90, "onset_steps": 50, "onset_every": 50,
                  "every": 50, "restart_every": 150}
 ECONOMY_RE = re.compile(r"^WALL ECONOMY: (\d+) of (\d+) wall atoms active at the end", re.M)
