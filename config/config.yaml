@@ -13,25 +13,36 @@ runs: runs                       # run folders (scenes, dumps, logs, restart fil
 results: results                 # CSV tables and figures, results/<campaign>/: committed
 
 # Cost model of `pfsph campaign estimate`: one step of N_f fluid and N_w wall particles costs
-# N_f / fluid + N_w / wall core-seconds.  Measured here (2026-12-15, wheel LAMMPS, 1 rank, the 2-core
-# machine shared with other jobs, load ~2) with inputs/sliding_drop.lmp, 2000 steps of all stages:
-#   R = 2 h (1289 fluid) on a 12 x 12 h wall (8405 particles)   15.8 s  -> 163 k fluid particle-steps/s
-#   R = 2 h (1289 fluid) on a 32 x 16 h wall (29430 particles)  15.9 s  -> 162 k
-#   R = 3 h (4417 fluid) on a 16 x 16 h wall (14580 particles)  53.8 s  -> 164 k
-# So the cost follows the fluid; a wall particle, whose wall-wall pairs are excluded (constant-density
-# wall), costs nearly nothing: 21,000 more of them changed the time by 0.3 %, within the noise.  `wall`
-# is a bound from that pair of runs, not a measurement.  The README benchmark (bulk fluid, no wall)
-# gives 375 k.  The estimate also prints the throughput of the finished runs of results/inclined/*.csv.
+# N_f / fluid + N_w / wall core-seconds, fluid the deck's own rate (fluid_by_deck) where it has one.
+# Refitted 2026-12-21 from the decks themselves, with the wall economy (their default), on this project's
+# 2-core Intel Xeon with nothing else running (the vCPUs are shared: round-to-round spread below):
+#   python -m pfsph.bench_decks --decks sessile critical sliding --repeats 3 --fit
+#   (results/performance/deck_throughput_2026-12-21.{csv,txt}): R = 2 h (1289 fluid) on a 12 x 12 h and a
+#   48 x 48 h flat wall (8,405 and 132,845 wall particles), every stage of each deck, CPU time per step:
+#     sessile_drop.lmp   336 k fluid particle-steps/s (330-418 k)
+#     critical_drop.lmp  311 k (266-364 k: its 13 run blocks and per-step computes)
+#     sliding_drop.lmp   338 k (326-340 k)
+#   The 48 x 48 h wall cost 0.97, 1.03 and 1.01 times the 12 x 12 h one: its 124 k more wall particles are
+#   within the noise, so `wall` is a bound (the smallest rate the rounds allow, 3.1e8), not a measurement.
+# Before (2026-12-15, the decks without the economy but the sliding deck's, at load ~2): 164 k.  The
+# README benchmark (bulk fluid, no wall, pfsph bench) gives 375-408 k.  The estimate also prints the
+# throughput of the finished runs of results/inclined/*.csv (most ran at load 2 or more).
 throughput:
-  fluid: 164000.0                # fluid particle-steps per second per core
-  wall: 10000000.0               # wall particle-steps per second per core (a bound)
-  # A summed wall (the paper's set, eq. 16) counts its wall-wall pairs.  Measured (2026-12-15, the shared
-  # machine at load ~7): 1000 steps of R = 2 h on a 16 x 12 h wall (11,070 wall particles; inputs/sliding_drop.lmp
-  # -var eq 1000, the other stages 1 step, -var params inputs/params_calibrated.lmp or params_paper.lmp) took
-  # 21.2 s with the constant wall, 43.2 s with the summed one; 22.0 s for 11.07 M wall particle-steps is 503 k/s,
-  # times the fluid's slowdown on that machine (60.8 k against 164 k) 1.36 M/s.
+  fluid: 338000.0                # fluid particle-steps per second per core (the sliding deck's)
+  fluid_by_deck:                 # a deck's own rate (its file name)
+    critical_drop.lmp: 311000.0
+    sliding_drop.lmp: 338000.0
+    sessile_drop.lmp: 336000.0
+  wall: 310000000.0              # wall particle-steps per second per core (a bound, with the economy)
+  # A summed wall (the paper's set, eq. 16) counts its wall-wall pairs (and the economy keeps a wider band of
+  # it: reach + h).  Measured (2026-12-15, the shared machine at load ~7): 1000 steps of R = 2 h on a 16 x 12 h
+  # wall (11,070 wall particles; inputs/sliding_drop.lmp -var eq 1000, the other stages 1 step, -var params
+  # inputs/params_calibrated.lmp or params_paper.lmp) took 21.2 s with the constant wall, 43.2 s with the
+  # summed one; 22.0 s for 11.07 M wall particle-steps is 503 k/s, times the fluid's slowdown on that machine
+  # (60.8 k against 164 k) 1.36 M/s.  Not measured again on 2026-12-21: on the new fluid basis it would be
+  # about twice as fast, so the estimate of a summed-wall campaign errs high.
   wall_summed: 1360000.0         # summed-wall particle-steps per second per core
-  source: "measured with inputs/sliding_drop.lmp, 1 rank, 2026-12-15 (config/config.yaml comments)"
+  source: "python -m pfsph.bench_decks, 1 rank, free cores, 2026-12-21 (config/config.yaml comments)"
 
 # What does not change with the size: the deck, which -var are stage lengths (their sum is the
 # steps of a run at most, for the estimate and the progress lines; "a*b" multiplies two), and the

@@ -9,7 +9,13 @@ sessile deck (it lands during the ramp), on it for the critical deck (as the inc
   200, one hold of 400;
 * ``critical``: ``inputs/critical_drop.lmp`` at s_sf = 0.035 and 3 times the paper's g: eq 200, ramp 400,
   settle 200, hold 200, two reference blocks, then blocks of 100 steps tilted 15 deg a block up to 90 deg
-  (its many short ``run`` blocks), to its own end (both onsets, or 90 deg).
+  (its many short ``run`` blocks), to its own end (both onsets, or 90 deg);
+* ``sliding``: ``inputs/sliding_drop.lmp`` at s_sf = 0.035, alpha = 90 deg, mu = 0.1 and 3 times the paper's g
+  (the laptop grid's): eq 200, land 400, settle 200, tilt 200, 800 steps sliding (dumped every 200).
+
+``--fit`` also prints the cost model of the campaigns (config/config.yaml ``throughput``) these runs give:
+per deck, the fluid particle-steps per CPU second on the small wall with the economy (median over the
+rounds), and what a wall particle adds, (t_large - t_small) / (N_wall,large - N_wall,small) per step.
 
 Each variant (wall size x economy ``yes`` (with the wall store) or ``no``) runs the whole deck, setup of
 every ``run`` block included: the cost is the sum of its loop times times its CPU share (% CPU use:
@@ -51,12 +57,15 @@ DECKS = {
     "critical": ("critical_drop.lmp", {"s_sf": S_SF, "g": 0.000492, "eq": 200, "ramp": 400, "settle": 200,
                                        "hold": 200, "maxchunks": 1, "refblocks": 2, "block": 100, "dalpha": 15,
                                        "alpha_max": 90, "every": 200, "restart_every": 0}),
+    "sliding": ("sliding_drop.lmp", {"s_sf": S_SF, "alpha": 90, "mu": 0.1, "g": 0.0003417, "eq": 200, "land": 400,
+                                     "settle": 200, "hold": 0, "tilt": 200, "steps": 800, "every": 200,
+                                     "restart_every": 100000}),
 }
 FIELDS = ["deck", "wall", "economy", "round", "fluid", "wall_particles", "steps", "loop_s", "cpu_s", "process_s",
           "runs", "cpu"]
 
 
-GAP = {"sessile": 0.5, "critical": 0.0}
+GAP = {"sessile": 0.5, "critical": 0.0, "sliding": 0.5}
 
 
 def scenes(folder: Path) -> dict:
@@ -134,11 +143,41 @@ def summary(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def fit(rows: list[dict]) -> str:
+    """The cost model these runs give, per deck: fluid particle-steps per CPU second on the small wall with
+    the economy, and wall particle-steps per CPU second from the large wall's extra cost (median over rounds)."""
+    small, large = (f"{e:g} x {e:g}" for e in WALLS)
+    lines = [f"{'deck':<9} {'fluid particle-steps/s':>23} {'wall particle-steps/s':>22}  (economy yes, CPU time, "
+             "median (range) over rounds)"]
+    for deck in dict.fromkeys(r["deck"] for r in rows):
+        by = {}
+        for r in rows:
+            if r["deck"] == deck and r["economy"] == "yes":
+                by.setdefault(r["round"], {})[r["wall"]] = r
+        fluid, wall = [], []
+        for runs in by.values():
+            if small not in runs or large not in runs:
+                continue
+            a, b = runs[small], runs[large]
+            per_step = (float(a["cpu_s"]) / a["steps"], float(b["cpu_s"]) / b["steps"])
+            fluid.append(a["fluid"] / per_step[0])
+            extra = per_step[1] - per_step[0]
+            wall.append((b["wall_particles"] - a["wall_particles"]) / extra if extra > 0 else float("inf"))
+        if fluid:
+            finite = [w for w in wall if w != float("inf")]
+            w_text = (f"{statistics.median(wall):.3g}" if len(finite) == len(wall) else
+                      f">= {min(finite):.3g}" if finite else "unmeasurable")
+            lines.append(f"{deck:<9} {statistics.median(fluid):>12.4g} ({min(fluid):.3g}-{max(fluid):.3g}) "
+                         f"{w_text:>22}")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m pfsph.bench_decks", description=__doc__.split("\n\n")[0])
     p.add_argument("--decks", nargs="+", choices=list(DECKS), default=["sessile"])
     p.add_argument("--repeats", type=int, default=3, help="interleaved rounds (default 3)")
     p.add_argument("--csv", type=Path, help="write every run as a row here")
+    p.add_argument("--fit", action="store_true", help="also print the cost model the runs give")
     args = p.parse_args(argv)
 
     def go():
@@ -146,6 +185,9 @@ def main(argv=None) -> int:
             rows = measure(args.decks, args.repeats, Path(tmp))
         print(f"\n{machine()['cpu']}, 1 rank; R = {RADIUS:g} h, the calibrated set, s_sf = {S_SF:g}")
         print(summary(rows))
+        if args.fit:
+            print("\ncost model (config/config.yaml throughput) from these runs:")
+            print(fit(rows))
         if args.csv:
             args.csv.parent.mkdir(parents=True, exist_ok=True)
             with open(args.csv, "w", newline="", encoding="utf-8") as fh:

@@ -536,6 +536,8 @@ def _cmd_campaign_estimate(args):
     print(f"cost model: a step costs N_fluid / {float(tp['fluid']):.3g} + N_wall / {float(tp['wall']):.3g} "
           f"core-seconds ({tp.get('source', 'config/config.yaml')})"
           + (f"; a summed wall N_wall / {float(tp['wall_summed']):.3g}" if "wall_summed" in tp else ""))
+    for deck, rate in (tp.get("fluid_by_deck") or {}).items():
+        print(f"  {deck}: N_fluid / {float(rate):.3g}")
     if measured:
         print(f"finished runs: {measured['median'] / 1e3:.0f} k fluid particle-steps/s per core, median of "
               f"{measured['runs']} runs in {inclined}/*.csv (range {measured['min'] / 1e3:.0f}-"

@@ -271,10 +271,11 @@ def estimate(config: dict, size: str, throughput: dict | None = None) -> dict:
         nw = wall_particles(c["box"], c.get("wall_thickness", 1.0))
         core_s = psteps = fsteps = 0.0
         longest = 0.0
+        rate = fluid_rate(tp, config["campaigns"][name]["deck"])
         for run in runs:
             nf = fluid_particles(run.R)
             steps = run_steps(rc, run.R)
-            seconds = steps * (nf / float(tp["fluid"]) + nw / float(tp["wall"]))
+            seconds = steps * (nf / rate + nw / float(tp["wall"]))
             core_s += seconds
             longest = max(longest, seconds)
             psteps += steps * (nf + nw)
@@ -285,6 +286,11 @@ def estimate(config: dict, size: str, throughput: dict | None = None) -> dict:
         total += core_s / 3600.0
     out["core_hours"] = total
     return out
+
+
+def fluid_rate(throughput: dict, deck: str) -> float:
+    """Fluid particle-steps per second per core of ``deck``: its own rate in ``fluid_by_deck``, else ``fluid``."""
+    return float((throughput.get("fluid_by_deck") or {}).get(deck, throughput["fluid"]))
 
 
 def measured_throughput(tables) -> dict | None:
@@ -594,7 +600,7 @@ def wall_estimate(config: dict, campaign: str, size: str, throughput: dict | Non
         depth = float(sc.get("wall_thickness", 1.0)) + 6.0 * float(dict(run.scene).get("rms", 0.0) or 0.0)
         nw = wall_particles(sc["box"], depth)
         wall_rate = float(tp.get("wall_summed", tp["wall"])) if run.model.wall == "summed" else float(tp["wall"])
-        seconds = steps * (nf / float(tp["fluid"]) + nw / wall_rate)
+        seconds = steps * (nf / fluid_rate(tp, config[campaign]["deck"]) + nw / wall_rate)
         core_s += seconds
         longest = max(longest, seconds)
         psteps += steps * (nf + nw)

@@ -18,6 +18,10 @@ properties:
     additionalProperties: false
     properties:
       fluid: {$ref: "#/$defs/positive"}
+      fluid_by_deck:
+        description: a deck's own fluid particle-steps per second per core (the deck's file name); fluid otherwise
+        type: object
+        additionalProperties: {$ref: "#/$defs/positive"}
       wall: {$ref: "#/$defs/positive"}
       wall_summed: {$ref: "#/$defs/positive"}
       source: {type: string}
