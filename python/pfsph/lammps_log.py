@@ -56,6 +56,14 @@ CRASH_PATTERNS = (r"exited on signal", r"BAD TERMINATION", r"Segmentation fault"
 
 _ERROR = re.compile(r"^\s*ERROR\b")
 WARNING_LINE = re.compile(r"^\s*WARNING\b")
+#: where in its sources LAMMPS raised an ERROR: " (/path/to/fix_pfsph_density.cpp:347)" or " (src/variable.cpp:2562)"
+SOURCE_LOCATION = re.compile(r"\s*\([^()\s]+\.(?:cpp|h):\d+\)")
+
+
+def without_source_location(text: str) -> str:
+    """``text`` (an ERROR line) without LAMMPS's source file and line: a checkout's path is not a result, and
+    a table that quotes it would differ between two clones of the same run."""
+    return SOURCE_LOCATION.sub("", text)
 _HEADER = re.compile(r"^\s*Step\s")
 _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 _TOTAL = re.compile(r"^Total wall time: (\d+):(\d+):(\d+)", re.M)

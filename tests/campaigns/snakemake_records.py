@@ -14,6 +14,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from pfsph.lammps_log import without_source_location
+
 ROOT = Path(__file__).resolve().parents[2]
 SNAKEFILE = ROOT / "workflow" / "Snakefile"
 
@@ -76,9 +78,6 @@ def provenance(key):
 
 
 NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
-#: where in its sources LAMMPS raised an ERROR, "(/path/fix_pfsph_density.cpp:347)": the checkout's path and
-#: a line number, not a result
-SOURCE_LOCATION = re.compile(r"\s*\([^()\s]+\.(?:cpp|h):\d+\)")
 
 
 def same_tables(a, b, tolerance):
@@ -87,7 +86,8 @@ def same_tables(a, b, tolerance):
     assert set(a) == set(b)
     for name in a:
         for key in (k for k in a[name] if not provenance(k)):
-            x, y = (SOURCE_LOCATION.sub("", t[name].get(key, "")) for t in (a, b))
+            # where LAMMPS raised an ERROR (the checkout's path, a line number) is not a result
+            x, y = (without_source_location(t[name].get(key, "")) for t in (a, b))
             try:
                 fx, fy = float(x), float(y)
             except ValueError:

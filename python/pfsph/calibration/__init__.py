@@ -45,6 +45,7 @@ import time
 from pathlib import Path
 
 from ..campaign import ResultsTable
+from ..lammps_log import without_source_location
 from ..errors import ParameterError
 
 #: campaign name -> module of this package
@@ -182,6 +183,9 @@ def run(campaign: str, size: str, name: str, work: str | Path, out: str | Path, 
         raise ParameterError(f"{campaign} case {name!r} wrote no row")
     host = platform.node()
     for row in rows:
+        for key, value in row.items():  # an ERROR line quoted in a row: without the checkout's path
+            if isinstance(value, str) and (".cpp:" in value or ".h:" in value):
+                row[key] = without_source_location(value)
         if not row.get("wall_s") and not row.get("wall_s_case"):
             row["wall_s"] = f"{wall_s:.6g}"
         if not row.get("core_s") and not row.get("core_s_case"):

@@ -55,7 +55,7 @@ from pfsph.calibration.contact_angle import analyze_stage, make_scene
 from pfsph.campaign import ResultsTable, Timer, cores
 from pfsph.dumpio import data_atom_count
 from pfsph.errors import UsageError
-from pfsph.lammps_log import scan_log, scan_log_text
+from pfsph.lammps_log import scan_log, scan_log_text, without_source_location
 from pfsph.run import LammpsRunError
 from pfsph.stability import DECK_WARNINGS, FAILED, INACCURATE, STABLE, Verdict, classify_run
 
@@ -136,7 +136,7 @@ def detected_by(logs, texts=()) -> tuple:
     warnings = [w for s in scans for w in s.warnings if "Fix pfsph/check" in w]
     deck = [w for s in scans for w in s.warnings if any(re.search(p, w) for p in DECK_WARNINGS)]
     if errors:
-        e = errors[0]
+        e = without_source_location(errors[0])
         who = "check" if "Fix pfsph/check" in e else "density" if "Fix pfsph/density" in e else "lammps"
         return who, e[:300]
     if warnings:
@@ -281,6 +281,7 @@ def run_one(size: str, p: dict, table: ResultsTable, work: Path) -> dict:
         who = "classifier"
     row.update({"last_step": -1 if verdict.last_step is None else verdict.last_step, "wall_s": t.seconds,
                 "core_s": core_s, "cores": cores(), **verdict.row(), "detected_by": who, "run_time_message": message})
+    row["stability_reason"] = without_source_location(str(row.get("stability_reason", "")))
     table.append(row)
     return row
 
