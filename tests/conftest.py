@@ -303,6 +303,19 @@ def read_dump(path: Path | str, index: int = -1) -> DumpFrame:
     return read_dump_frames(path)[index]
 
 
+def compare_fluid(a, b):
+    """Largest |a - b| of fluid x and v, each over the largest |a|, of two full-precision frames (ids, types and
+    the fluid's image flags must be equal): the wall economy's tests."""
+    fluid = a["type"] == 1
+    assert np.array_equal(a["id"], b["id"]) and np.array_equal(a["type"], b["type"])
+    for k in ("ix", "iy", "iz"):
+        assert np.array_equal(a[k][fluid], b[k][fluid]), f"image flags {k} differ"
+    pos = max(np.abs(a[k][fluid] - b[k][fluid]).max() for k in "xyz") / max(np.abs(a[k][fluid]).max() for k in "xyz")
+    vel = max(np.abs(a[k][fluid] - b[k][fluid]).max() for k in ("vx", "vy", "vz")) / \
+        max(np.abs(a[k][fluid]).max() for k in ("vx", "vy", "vz"))
+    return pos, vel
+
+
 # ---------------------------------------------------------------------------
 # data files
 

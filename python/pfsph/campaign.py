@@ -25,6 +25,7 @@ from __future__ import annotations
 import csv
 import fcntl
 import os
+import resource
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -177,6 +178,13 @@ def _number(text) -> float:
         return float(text)
     except (TypeError, ValueError):
         return 0.0
+
+
+def children_cpu_seconds() -> float:
+    """User + system CPU seconds of this process's finished children (LAMMPS runs): the difference over a
+    run is its CPU cost."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def cores() -> int:

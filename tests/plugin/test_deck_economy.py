@@ -22,7 +22,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import deck, read_dump, read_dump_frames, run_lammps
+from conftest import compare_fluid, deck, read_dump, read_dump_frames, run_lammps
 
 from pfsph import scene
 from pfsph.decks import find_deck, include_path
@@ -50,18 +50,6 @@ def drop_data(tmp_path_factory):
     path = tmp_path_factory.mktemp("scene") / "drop.data"
     scene.place_droplet(scene.flat_wall(*BOX), scene.droplet(radius=1.5), gap=0.5).write(path)
     return path
-
-
-def compare_fluid(a, b):
-    """Largest |a - b| of fluid x and v, each over the largest |a| (ids, types, image flags equal)."""
-    assert np.array_equal(a["id"], b["id"]) and np.array_equal(a["type"], b["type"])
-    fluid = a["type"] == 1
-    for k in ("ix", "iy", "iz"):
-        assert np.array_equal(a[k][fluid], b[k][fluid]), f"image flags {k} differ"
-    pos = max(np.abs(a[k][fluid] - b[k][fluid]).max() for k in "xyz") / max(np.abs(a[k][fluid]).max() for k in "xyz")
-    vel = max(np.abs(a[k][fluid] - b[k][fluid]).max() for k in ("vx", "vy", "vz")) / \
-        max(np.abs(a[k][fluid]).max() for k in ("vx", "vy", "vz"))
-    return pos, vel
 
 
 def run_sessile(folder, data, economy, wallstore, nprocs=1):

@@ -45,7 +45,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import STEP0, deck, model, read_dump, run_lammps
+from conftest import STEP0, compare_fluid, deck, model, read_dump, run_lammps
 
 from pfsph import scene
 from pfsph.decks import find_deck, include_path
@@ -97,18 +97,6 @@ def read_restart(folder, name):
     out = f"{restart.stem}.txt"
     run_lammps(READ_RESTART, folder, vars={"restart": restart.name, "out": out})
     return read_dump(folder / out)
-
-
-def compare_fluid(a, b):
-    """Largest |a - b| of fluid x, v over the largest |a| of each (image flags must be equal)."""
-    fluid = a["type"] == 1
-    assert np.array_equal(a["id"], b["id"]) and np.array_equal(a["type"], b["type"])
-    for k in ("ix", "iy", "iz"):
-        assert np.array_equal(a[k][fluid], b[k][fluid]), f"image flags {k} differ"
-    pos = max(np.abs(a[k][fluid] - b[k][fluid]).max() for k in "xyz") / max(np.abs(a[k][fluid]).max() for k in "xyz")
-    vel = max(np.abs(a[k][fluid] - b[k][fluid]).max() for k in ("vx", "vy", "vz")) / \
-        max(np.abs(a[k][fluid]).max() for k in ("vx", "vy", "vz"))
-    return pos, vel
 
 
 # ----------------------------------------------------------------------------- (a) trajectories

@@ -39,12 +39,11 @@ import importlib
 import json
 import os
 import platform
-import resource
 import shutil
 import time
 from pathlib import Path
 
-from ..campaign import ResultsTable
+from ..campaign import ResultsTable, children_cpu_seconds
 from ..lammps_log import without_source_location
 from ..errors import ParameterError
 
@@ -135,10 +134,6 @@ def tables(config: dict, campaign: str, size: str) -> dict:
     return spec
 
 
-def _cpu_children() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
-
 
 def _retire(work: Path, setup: str) -> Path | None:
     """A folder that ran another setup goes to ``<work>.stale.<k>/``: a changed case starts afresh and the old
@@ -175,9 +170,9 @@ def run(campaign: str, size: str, name: str, work: str | Path, out: str | Path, 
     table = ResultsTable(work / "rows.csv")
     for stem in ("rows", *extras(campaign)):
         (work / f"{stem}.csv").unlink(missing_ok=True)
-    cpu0, t0 = _cpu_children(), time.perf_counter()
+    cpu0, t0 = children_cpu_seconds(), time.perf_counter()
     mod.run_case(size, name, work, table)
-    wall_s, core_s = time.perf_counter() - t0, _cpu_children() - cpu0
+    wall_s, core_s = time.perf_counter() - t0, children_cpu_seconds() - cpu0
     rows = table.rows()
     if not rows:
         raise ParameterError(f"{campaign} case {name!r} wrote no row")

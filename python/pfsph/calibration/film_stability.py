@@ -36,13 +36,12 @@ from __future__ import annotations
 import csv
 import json
 import re
-import resource
 import time
 from pathlib import Path
 
 from pfsph import params
 from pfsph.calibration import copy_deck, inputs_var
-from pfsph.campaign import ResultsTable, cores
+from pfsph.campaign import ResultsTable, cores, children_cpu_seconds
 from pfsph.errors import UsageError
 
 DECK = "film_stability.lmp"
@@ -100,10 +99,6 @@ def make_scene(work: Path, box: float, lz: float, thickness: float, seed: int = 
     data, _ = wet.write(work / "film.data")
     return data
 
-
-def _cpu_children() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
 
 
 def _resume_order(path: Path) -> int:
@@ -178,7 +173,7 @@ def run_one(size: str, p: dict, table: ResultsTable, work: Path, frames: Path | 
     cost_file = work / "cost.json"  # the CPU time of every attempt (run_resumable counts their wall time)
     cost = json.loads(cost_file.read_text()) if cost_file.is_file() else {"wall_s": 0.0, "core_s": 0.0, "attempts": 0}
     if not finished:  # a run whose LAMMPS part finished (its row lost) is only measured again
-        cpu0, t0 = _cpu_children(), time.perf_counter()
+        cpu0, t0 = children_cpu_seconds(), time.perf_counter()
         lines = []
         try:
             # resumes from the newest restart file a killed attempt left, in pfsph.run's one runner
@@ -191,7 +186,7 @@ def run_one(size: str, p: dict, table: ResultsTable, work: Path, frames: Path | 
         except LammpsRunError as exc:
             exit_code, output = 1, str(exc)
             cost.update(wall_s=cost["wall_s"] + time.perf_counter() - t0, attempts=cost["attempts"] + 1)
-        cost["core_s"] += _cpu_children() - cpu0
+        cost["core_s"] += children_cpu_seconds() - cpu0
         cost_file.write_text(json.dumps(cost) + "\n")
     logs = sorted(work.glob("log*.lammps"), key=_resume_order)  # the first run's, then each resume's
     dumps = sorted((d for d in work.glob("film*.dump") if not d.name.endswith(".joined.dump")), key=_resume_order)

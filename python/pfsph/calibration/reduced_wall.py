@@ -40,14 +40,13 @@ step are those of one core with other jobs beside it.
 from __future__ import annotations
 
 import re
-import resource
 from pathlib import Path
 
 import numpy as np
 
 from pfsph import scene
 from pfsph.calibration import copy_deck, inputs_var
-from pfsph.campaign import ResultsTable, Timer, cores
+from pfsph.campaign import ResultsTable, Timer, cores, children_cpu_seconds
 from pfsph.lammps_log import loop_summaries, read_thermo
 from pfsph.params import PAPER, S_SF_FOR_PAPER_THETA
 
@@ -157,10 +156,6 @@ def _wall_columns(wall, depth):
             "wall_seed": wall["seed"], "depth": "full" if depth is None else depth}
 
 
-def _cpu_children() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
-
 
 def slide(size: str, case: str, which: str, economy: str, work: Path) -> tuple[dict, dict]:
     """One sliding-drop run in ``work``: its row (counts, cost, fluid in the wall) and its track."""
@@ -177,10 +172,10 @@ def slide(size: str, case: str, which: str, economy: str, work: Path) -> tuple[d
     deck = copy_deck("sliding_drop.lmp", work)
     variables = {**spec["vars"], "g": CASES[case], "data": "slide.data", "economy": economy,
                  "restart_every": every, "prefix": "slide", **inputs_var("sliding_drop.lmp")}
-    cpu0 = _cpu_children()
+    cpu0 = children_cpu_seconds()
     with Timer() as t:
         run_deck(deck, work, variables=variables, timeout=3000, nprocs=nranks)
-    core_s = _cpu_children() - cpu0
+    core_s = children_cpu_seconds() - cpu0
     for step in range(every, total + 1, every):
         run_deck(_write(work / "read.lmp", READ_RESTART), work, params=None, log_name="log.read",
                  variables={"f": f"slide.{step}.restart", "out": f"state.{step}.txt"})

@@ -46,13 +46,12 @@ from __future__ import annotations
 
 import math
 import re
-import resource
 from pathlib import Path
 
 from pfsph import params
 from pfsph.calibration import copy_deck, inputs_var
 from pfsph.calibration.contact_angle import analyze_stage, make_scene
-from pfsph.campaign import ResultsTable, Timer, cores
+from pfsph.campaign import ResultsTable, Timer, cores, children_cpu_seconds
 from pfsph.dumpio import data_atom_count
 from pfsph.errors import UsageError
 from pfsph.lammps_log import scan_log, scan_log_text, without_source_location
@@ -217,10 +216,6 @@ def pairing(dump: Path) -> dict:
             "paired_last": r.paired_last}
 
 
-def _cpu_children() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
-
 
 def cases(size: str) -> dict:
     """``{name: point}``: the map's coordinates and the deck variables of every run."""
@@ -245,13 +240,13 @@ def run_one(size: str, p: dict, table: ResultsTable, work: Path) -> dict:
     log = work / "log.lammps"
     log.unlink(missing_ok=True)
     exit_code, output = 0, ""
-    cpu0 = _cpu_children()
+    cpu0 = children_cpu_seconds()
     with Timer() as t:
         try:
             output = run_deck(deck, work, variables={**variables, **inputs_var("sessile_drop.lmp")}, timeout=900).output
         except LammpsRunError as exc:
             exit_code, output = 1, str(exc)
-    core_s = _cpu_children() - cpu0
+    core_s = children_cpu_seconds() - cpu0
     particles = data_atom_count(data)
     logs, texts = ([log], []) if log.is_file() else ([], [output])
     row = {"name": name, "size": size, **{k: v for k, v in p.items() if k != "name"},

@@ -18,7 +18,6 @@ and ``shear`` (pxy minus the rest baseline against time since the strain), one b
 from __future__ import annotations
 
 import re
-import resource
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +25,7 @@ import numpy as np
 from pfsph import dumpio
 from pfsph.analysis import structure as st
 from pfsph.calibration import copy_deck, inputs_var
-from pfsph.campaign import ResultsTable, Timer, cores
+from pfsph.campaign import ResultsTable, Timer, cores, children_cpu_seconds
 
 DEPTH = 1.0  # drop interior: deeper than this below the surface [h]
 SIZES = ("smoke", "laptop")
@@ -54,10 +53,6 @@ def cases(size: str) -> dict:
     return dict(SMOKE if size == "smoke" else CASES)
 
 
-def _cpu_children() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
-
 
 def run_case(size: str, name: str, work: Path, table: ResultsTable) -> None:
     """Run the case in ``work`` (outputs ``run.*``), analyse it, append its row and write its curves."""
@@ -68,12 +63,12 @@ def run_case(size: str, name: str, work: Path, table: ResultsTable) -> None:
     drop = name.startswith("drop")
     deck = copy_deck("surface_tension.lmp" if drop else "bulk_structure.lmp", work)
     variables = {**setup, **inputs_var(deck.name), **({"dump": "run.dump"} if drop else {"prefix": "run"})}
-    cpu0 = _cpu_children()
+    cpu0 = children_cpu_seconds()
     with Timer() as t:
         output = run_deck(deck, work, variables=variables, timeout=7200).output
     (work / "run.out").write_text(output, encoding="utf-8")
     row, extra = analyse(work / "run", drop=drop)
-    row.update(run=name, name=name, core_seconds=_cpu_children() - cpu0, wall_s=t.seconds, cores=cores(), **setup)
+    row.update(run=name, name=name, core_seconds=children_cpu_seconds() - cpu0, wall_s=t.seconds, cores=cores(), **setup)
     table.append(row)
     for kind, (x, y) in extra.items():
         cols = {"gr": ("r", "g"), "msd": ("lag", "msd"), "shear": ("t_since_strain", "dpxy")}[kind]
