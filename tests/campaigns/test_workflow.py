@@ -248,7 +248,14 @@ def test_killed_campaign_resumes_without_repeating_runs(tmp_path, smoke_local, s
     # a killed run that had written a restart file went on from it, not from the start
     for d in with_restart:
         record = json.loads((d / "run.json").read_text())
-        assert record["resumed_from_step"], f"{d.name} started again from scratch: {record}"
+        if not record["resumed_from_step"]:
+            # the kill can land while LAMMPS writes the restart file: then the resume tries that file,
+            # LAMMPS refuses it, and the run starts again from scratch (pfsph.run.run_resumable); that
+            # failed try is kept as failed.<log>, and nothing else may make a run start from scratch
+            failed = sorted(d.glob("failed.*"))
+            assert failed, f"{d.name} started again from scratch although it had a restart file: {record}"
+            assert "ERROR" in failed[0].read_text(errors="replace"), failed[0]
+            continue
         # its cost counts the killed attempt too: the steps and the time it ran before it was killed
         (killed, *_) = record["earlier_attempts"]
         assert killed["attempt"] == 1 and killed["steps_run"] > 0 and killed["wall_s"] > 0, record
