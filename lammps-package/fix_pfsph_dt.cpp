@@ -131,6 +131,11 @@ void FixPfsphDt::choose_timestep()
   // maxima of |v|^2, |a|^2, c^2 and -rho (for the smallest density)
   // read every step: fix adapt may change mu during a run
   mu_max = pfsph_pair->max_viscosity();
+  // the thermal noise's random force is not an acceleration eq. 21 bounds
+  // (it grows as 1/sqrt(dt), so it would shrink dt without end): the limit
+  // takes the force without it.  The thermal velocities are in |v|max, so
+  // eq. 20 and the acoustic limit bound dt by them (docs/model.md §12)
+  const double *f_random = pfsph_pair->random_force();
 
   double local[4] = {0.0, 0.0, 0.0, -UNBOUNDED};
   for (int i = 0; i < nlocal; i++) {
@@ -138,7 +143,13 @@ void FixPfsphDt::choose_timestep()
     if (!(mask[i] & groupbit) || !(fields[i][0] > 0.0)) continue;
     const double m = rmass ? rmass[i] : mass[type[i]];
     const double vsq = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
-    const double fsq = f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2];
+    double fx = f[i][0], fy = f[i][1], fz = f[i][2];
+    if (f_random) {
+      fx -= f_random[3 * i + 0];
+      fy -= f_random[3 * i + 1];
+      fz -= f_random[3 * i + 2];
+    }
+    const double fsq = fx * fx + fy * fy + fz * fz;
     local[0] = MAX(local[0], vsq);
     local[1] = MAX(local[1], fsq / (m * m));
     local[2] = MAX(local[2], density->sound_speed_sq(fields[i][0]));

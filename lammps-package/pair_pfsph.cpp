@@ -18,6 +18,9 @@
      cohesion   s_ij [A W1(r) + B W2(r)] e
      repulsion  F0_ij (1 - r/rc_ij)^2 e  for r < rc_ij (optional, per type
                 pair: pair_coeff I J s mu repulsion F0 rc; off by default)
+     noise      +-sqrt(2 kB T zeta_ij / dt) xi_ij  (optional: pair_style
+                keywords temperature T seed S; off by default), the thermal
+                noise that matches the viscosity's friction zeta_ij
    The cohesion energy U(r) = integral_r^h |F| dr' (F = -dU/dr e) and the
    repulsion energy F0_ij rc_ij/3 (1 - r/rc_ij)^3 are tallied as the pair
    energy.
@@ -38,6 +41,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "update.h"
 
 #include <cmath>
 #include <cstring>
@@ -55,19 +59,22 @@ static constexpr double DEFAULT_F2 = 1.0;
 PairPfsph::PairPfsph(LAMMPS *lmp) :
     Pair(lmp), cut_global(0.0), coh_A(DEFAULT_A), coh_B(DEFAULT_B), coh_f1(DEFAULT_F1),
     coh_f2(DEFAULT_F2), cohesion(SHARED), s(nullptr), mu(nullptr), coh1(nullptr), coh2(nullptr),
-    rep_f0(nullptr), rep_rc(nullptr), rep_inv(nullptr), density(nullptr)
+    rep_f0(nullptr), rep_rc(nullptr), rep_inv(nullptr), density(nullptr), temperature(0.0), seed(0),
+    f_random(nullptr), nmax_random(0)
 {
   PFSPH::cite(lmp);    // the papers of the model (pfsph_citation.h)
   single_enable = 1;
   restartinfo = 1;
   writedata = 1;
   reinitflag = 1;
+  comm_reverse = 3;    // the random forces of ghost atoms (newton on, noise on)
 }
 
 /* ---------------------------------------------------------------------- */
 
 PairPfsph::~PairPfsph()
 {
+  memory->destroy(f_random);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -89,9 +96,87 @@ void PairPfsph::compute(int eflag, int vflag)
 
   // atom->f is one contiguous nmax x 3 block (memory->create)
   SerialTally tally{this};
-  eval(0, list->inum, eflag, atom->f ? atom->f[0] : nullptr, tally);
+  const Noise noise = noise_of_this_step();
+  eval(0, list->inum, eflag, atom->f ? atom->f[0] : nullptr, noise, tally);
+  if (noise.amplitude > 0.0 && force->newton_pair) comm->reverse_comm(this);
 
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   the thermal noise: on with temperature > 0, except in a minimisation
+   (minimize and its line search would see a different force at every
+   evaluation of the same positions)
+------------------------------------------------------------------------- */
+
+bool PairPfsph::noise_active() const
+{
+  return temperature > 0.0 && update->whichflag != 2;
+}
+
+void PairPfsph::check_noise()
+{
+  // fix adapt sets the temperature during a run: check it where it is used
+  if (!(temperature >= 0.0))
+    error->all(FLERR, "Pair style pfsph temperature must be >= 0, not {}", temperature);
+  if (temperature > 0.0 && seed <= 0)
+    error->all(FLERR, "Pair style pfsph temperature {} needs a random seed: give 'seed S' (S > 0)",
+               temperature);
+  if (temperature > 0.0 && !(update->dt > 0.0))
+    error->all(FLERR, "Pair style pfsph noise needs a time step > 0, not {}", update->dt);
+}
+
+/* ----------------------------------------------------------------------
+   the noise of this force evaluation, with f_random (nall rows) zeroed;
+   amplitude 0 when the noise is off
+------------------------------------------------------------------------- */
+
+PairPfsph::Noise PairPfsph::noise_of_this_step()
+{
+  Noise noise{(uint32_t) seed, (uint64_t) update->ntimestep, 0.0, nullptr};
+  check_noise();
+  if (!noise_active()) return noise;
+  if (atom->nmax > nmax_random) {
+    memory->destroy(f_random);
+    nmax_random = atom->nmax;
+    memory->create(f_random, 3 * nmax_random, "pair:f_random");
+  }
+  const int nall = atom->nlocal + atom->nghost;
+  memset(f_random, 0, sizeof(double) * 3 * nall);
+  noise.amplitude = sqrt(2.0 * force->boltz * temperature / update->dt);
+  noise.f_random = f_random;
+  return noise;
+}
+
+/* ----------------------------------------------------------------------
+   the random forces of ghost atoms back to their owners
+------------------------------------------------------------------------- */
+
+int PairPfsph::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    buf[m++] = f_random[3 * i + 0];
+    buf[m++] = f_random[3 * i + 1];
+    buf[m++] = f_random[3 * i + 2];
+  }
+  return m;
+}
+
+void PairPfsph::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    f_random[3 * j + 0] += buf[m++];
+    f_random[3 * j + 1] += buf[m++];
+    f_random[3 * j + 2] += buf[m++];
+  }
+}
+
+double PairPfsph::memory_usage()
+{
+  return Pair::memory_usage() + 3.0 * nmax_random * sizeof(double);
 }
 
 /* ----------------------------------------------------------------------
@@ -171,6 +256,7 @@ void PairPfsph::allocate()
 
 /* ----------------------------------------------------------------------
    pair_style pfsph CUTOFF [A a] [B b] [h1 f1] [h2 f2] [cohesion each|shared]
+                           [temperature T] [seed S]
 ------------------------------------------------------------------------- */
 
 void PairPfsph::settings(int narg, char **arg)
@@ -178,6 +264,11 @@ void PairPfsph::settings(int narg, char **arg)
   if (narg < 1) PFSPH::missing_args(FLERR, "pair_style pfsph", error);
   cut_global = utils::numeric(FLERR, arg[0], false, lmp);
   if (cut_global <= 0.0) error->all(FLERR, "Pair style pfsph cutoff must be > 0, not {}", cut_global);
+
+  // the noise is off unless this command switches it on (also after a
+  // restart file that had it on)
+  temperature = 0.0;
+  seed = 0;
 
   int iarg = 1;
   while (iarg < narg) {
@@ -197,12 +288,22 @@ void PairPfsph::settings(int narg, char **arg)
       if (mode == "each") cohesion = EACH;
       else if (mode == "shared") cohesion = SHARED;
       else error->all(FLERR, "Pair style pfsph cohesion must be 'each' or 'shared', not '{}'", mode);
+    } else if (key == "temperature") {
+      temperature = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(temperature >= 0.0))
+        error->all(FLERR, "Pair style pfsph temperature must be >= 0, not {}", arg[iarg + 1]);
+    } else if (key == "seed") {
+      seed = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (seed <= 0) error->all(FLERR, "Pair style pfsph seed must be a positive integer, not {}", arg[iarg + 1]);
     } else {
       error->all(FLERR, "Unknown pair style pfsph keyword '{}'", key);
     }
     iarg += 2;
   }
 
+  if (temperature > 0.0 && seed <= 0)
+    error->all(FLERR, "Pair style pfsph temperature {} needs a random seed: give 'seed S' (S > 0)",
+               temperature);
   if (coh_f1 <= 0.0 || coh_f1 > 1.0)
     error->all(FLERR, "Pair style pfsph h1 must be in (0,1] (a fraction of the cutoff), not {}",
                coh_f1);
@@ -403,7 +504,12 @@ double PairPfsph::single(int i, int j, int itype, int jtype, double rsq, double,
   return cohesion_energy(itype, jtype, r) + repulsion_energy(itype, jtype, r);
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   settings: h, A, B, f1, f2, the cohesion mode and, where the noise was
+   set, RESTART_NOISE_FOLLOWS in the mode and then T and the seed
+------------------------------------------------------------------------- */
+
+static constexpr int RESTART_NOISE_FOLLOWS = 0x100;
 
 void PairPfsph::write_restart_settings(FILE *fp)
 {
@@ -412,7 +518,14 @@ void PairPfsph::write_restart_settings(FILE *fp)
   fwrite(&coh_B, sizeof(double), 1, fp);
   fwrite(&coh_f1, sizeof(double), 1, fp);
   fwrite(&coh_f2, sizeof(double), 1, fp);
-  fwrite(&cohesion, sizeof(int), 1, fp);
+  // a file without noise settings is laid out as before they existed
+  const bool with_noise = temperature > 0.0 || seed > 0;
+  const int mode = cohesion | (with_noise ? RESTART_NOISE_FOLLOWS : 0);
+  fwrite(&mode, sizeof(int), 1, fp);
+  if (with_noise) {
+    fwrite(&temperature, sizeof(double), 1, fp);
+    fwrite(&seed, sizeof(int), 1, fp);
+  }
 }
 
 void PairPfsph::read_restart_settings(FILE *fp)
@@ -424,6 +537,14 @@ void PairPfsph::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, &coh_f1, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &coh_f2, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &cohesion, sizeof(int), 1, fp, nullptr, error);
+    if (cohesion & RESTART_NOISE_FOLLOWS) {
+      cohesion &= ~RESTART_NOISE_FOLLOWS;
+      utils::sfread(FLERR, &temperature, sizeof(double), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &seed, sizeof(int), 1, fp, nullptr, error);
+    } else {
+      temperature = 0.0;
+      seed = 0;
+    }
   }
   MPI_Bcast(&cut_global, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&coh_A, 1, MPI_DOUBLE, 0, world);
@@ -431,6 +552,10 @@ void PairPfsph::read_restart_settings(FILE *fp)
   MPI_Bcast(&coh_f1, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&coh_f2, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&cohesion, 1, MPI_INT, 0, world);
+  MPI_Bcast(&temperature, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&seed, 1, MPI_INT, 0, world);
+  if (cohesion != EACH && cohesion != SHARED)
+    error->all(FLERR, "Pair pfsph restart file is corrupt: cohesion mode {}", cohesion);
   setup_kernels();
 }
 
@@ -525,7 +650,8 @@ void PairPfsph::write_data_all(FILE *fp)
 
 /* ----------------------------------------------------------------------
    s, mu and the repulsion amplitude for fix adapt (it calls reinit(),
-   which re-derives coh1/coh2 and checks the repulsion coefficients)
+   which re-derives coh1/coh2 and checks the repulsion coefficients), and
+   the noise's temperature (a scalar, checked at each force evaluation)
 ------------------------------------------------------------------------- */
 
 void *PairPfsph::extract(const char *str, int &dim)
@@ -536,5 +662,6 @@ void *PairPfsph::extract(const char *str, int &dim)
   if (strcmp(str, "repulsion") == 0) return (void *) rep_f0;
   dim = 0;
   if (strcmp(str, "cut_global") == 0) return (void *) &cut_global;
+  if (strcmp(str, "temperature") == 0) return (void *) &temperature;
   return nullptr;
 }

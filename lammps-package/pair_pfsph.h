@@ -29,6 +29,8 @@ PairStyle(pfsph,PairPfsph);
 #include "pair.h"
 #include "pfsph_kernel.h"
 
+#include <cstdint>
+
 namespace LAMMPS_NS {
 
 class PairPfsph : public Pair {
@@ -48,9 +50,17 @@ class PairPfsph : public Pair {
   void write_data(FILE *) override;
   void write_data_all(FILE *) override;
   void *extract(const char *, int &) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
 
   double support() const { return cut_global; }
   double max_viscosity() const;
+  // the thermal noise (keyword temperature): on in this force evaluation, and
+  // the random part of the force of each local atom (f_random, nmax x 3 flat,
+  // complete for the local atoms once compute() returns), for fix pfsph/dt
+  bool noise_active() const;
+  const double *random_force() const { return noise_active() ? f_random : nullptr; }
   // the active pair pfsph or pfsph/omp (also inside pair hybrid), or nullptr
   static PairPfsph *find(class Force *);
 
@@ -67,13 +77,30 @@ class PairPfsph : public Pair {
   double **rep_inv;                  // 1/rep_rc (0 where no cutoff is set)
   PFSPH::Kernel kernel, kernel1, kernel2;    // W(h), W1(h1) and W2(h2) with unit amplitude
   class FixPfsphDensity *density;
+  double temperature;                // of the thermal noise (0: off), temperature units
+  int seed;                          // of the noise's random numbers (0: not given)
+  double *f_random;                  // random force of each atom (nmax x 3, flat)
+  int nmax_random;                   // rows of f_random
+
+  // what a pair loop needs for the noise of one force evaluation
+  struct Noise {
+    uint32_t seed;         // the random numbers' key
+    uint64_t step;         // the step, the counter's other half
+    double amplitude;      // sqrt(2 kB T / dt): times sqrt(zeta_ij), the random force's scale
+    double *f_random;      // where the random forces go (nall x 3, flat)
+  };
+  Noise noise_of_this_step();
+  void check_noise();
 
   // the pair loop (pfsph_pair_loops.h), shared with pair pfsph/omp
-  template <class Tally> void eval(int iifrom, int iito, int eflag, double *f, Tally &tally);
-  template <class Tally, int MASSES>
-  void eval_variant(bool w2_is_w, bool repulsion, int iifrom, int iito, int eflag, double *f, Tally &tally);
-  template <class Tally, int MASSES, bool W2_IS_W, bool REPULSION>
-  void eval_masses(int iifrom, int iito, int eflag, double *f, Tally &tally);
+  // (noise.amplitude 0: no noise; noise.f_random is then not used)
+  template <class Tally>
+  void eval(int iifrom, int iito, int eflag, double *f, const Noise &noise, Tally &tally);
+  template <class Tally, int MASSES, bool NOISE>
+  void eval_variant(bool w2_is_w, bool repulsion, int iifrom, int iito, int eflag, double *f,
+                    const Noise &noise, Tally &tally);
+  template <class Tally, int MASSES, bool NOISE, bool W2_IS_W, bool REPULSION>
+  void eval_masses(int iifrom, int iito, int eflag, double *f, const Noise &noise, Tally &tally);
   // energy/virial of one pair for the serial loop: Pair::ev_tally_xyz
   struct SerialTally {
     PairPfsph *pair;

@@ -40,7 +40,8 @@ using namespace LAMMPS_NS;
 /* ---------------------------------------------------------------------- */
 
 PairPfsphOMP::PairPfsphOMP(LAMMPS *lmp) :
-    PairPfsph(lmp), nmax_thr(0), nextra(0), f_thr(nullptr), eatom_thr(nullptr), vatom_thr(nullptr)
+    PairPfsph(lmp), nmax_thr(0), nextra(0), f_thr(nullptr), eatom_thr(nullptr), vatom_thr(nullptr),
+    frandom_thr(nullptr)
 {
 }
 
@@ -70,7 +71,8 @@ void PairPfsphOMP::compute(int eflag, int vflag)
   // rows that receive contributions: ghosts only with newton on
   const int nreduce = force->newton_pair ? nall : atom->nlocal;
   const int inum = list->inum;
-  grow_thread_arrays(nthreads);
+  const Noise noise = noise_of_this_step();
+  grow_thread_arrays(nthreads, noise.amplitude > 0.0);
 
   double *const f0 = atom->f ? atom->f[0] : nullptr;
   double *const eatom0 = eatom;
@@ -94,26 +96,35 @@ void PairPfsphOMP::compute(int eflag, int vflag)
     const int tid = PFSPH::thread_id(), nt = PFSPH::team_size();
     ThreadTally &tally = tallies[tid];
     double *f = f0;
+    Noise thread_noise = noise;
     if (tid > 0) {
       f = f_thr + (tid - 1) * fstride;
       memset(f, 0, sizeof(double) * 3 * nall);
+      if (noise.amplitude > 0.0) {
+        thread_noise.f_random = frandom_thr + (tid - 1) * fstride;
+        memset(thread_noise.f_random, 0, sizeof(double) * 3 * nall);
+      }
       if (eflag_atom) memset(tally.eatom, 0, sizeof(double) * nall);
       if (vflag_atom) memset(tally.vatom, 0, sizeof(double) * 6 * nall);
     }
 
     int from, to;
     PFSPH::thread_range(inum, list->ilist, list->numneigh, tid, nt, from, to);
-    eval(from, to, eflag, f, tally);
+    eval(from, to, eflag, f, thread_noise, tally);
 
     if (nt > 1) {
 #if defined(_OPENMP)
 #pragma omp barrier
 #endif
       PFSPH::add_thread_arrays(f0, 3, f_thr, fstride, nt - 1, nreduce, 3);
+      if (noise.amplitude > 0.0)
+        PFSPH::add_thread_arrays(noise.f_random, 3, frandom_thr, fstride, nt - 1, nreduce, 3);
       if (eflag_atom) PFSPH::add_thread_arrays(eatom0, 1, eatom_thr, estride, nt - 1, nreduce, 1);
       if (vflag_atom) PFSPH::add_thread_arrays(vatom0, 6, vatom_thr, vstride, nt - 1, nreduce, 6);
     }
   }
+
+  if (noise.amplitude > 0.0 && force->newton_pair) comm->reverse_comm(this);
 
   for (int t = 0; t < nthreads; t++) {
     eng_vdwl += tallies[t].eng_vdwl;
@@ -172,7 +183,7 @@ void PairPfsphOMP::ThreadTally::operator()(int i, int j, int nlocal, int newton_
    per-atom energy/virial copies only once a step asks for them
 ------------------------------------------------------------------------- */
 
-void PairPfsphOMP::grow_thread_arrays(int nthreads)
+void PairPfsphOMP::grow_thread_arrays(int nthreads, bool noise)
 {
   if ((int) tallies.size() < nthreads) tallies.resize(nthreads);
   const int want = nthreads - 1;
@@ -188,6 +199,9 @@ void PairPfsphOMP::grow_thread_arrays(int nthreads)
   if (eflag_atom && !eatom_thr)
     eatom_thr =
         (double *) memory->smalloc(sizeof(double) * (bigint) nmax_thr * nextra, "pair:eatom_thr");
+  if (noise && !frandom_thr)
+    frandom_thr = (double *) memory->smalloc(sizeof(double) * 3 * (bigint) nmax_thr * nextra,
+                                             "pair:frandom_thr");
   if (vflag_atom && !vatom_thr)
     vatom_thr = (double *) memory->smalloc(sizeof(double) * 6 * (bigint) nmax_thr * nextra,
                                            "pair:vatom_thr");
@@ -198,7 +212,8 @@ void PairPfsphOMP::free_thread_arrays()
   memory->sfree(f_thr);
   memory->sfree(eatom_thr);
   memory->sfree(vatom_thr);
-  f_thr = eatom_thr = vatom_thr = nullptr;
+  memory->sfree(frandom_thr);
+  f_thr = eatom_thr = vatom_thr = frandom_thr = nullptr;
   nextra = 0;
   nmax_thr = 0;
 }
@@ -212,5 +227,6 @@ double PairPfsphOMP::memory_usage()
   if (f_thr) bytes += 3.0 * rows * sizeof(double);
   if (eatom_thr) bytes += rows * sizeof(double);
   if (vatom_thr) bytes += 6.0 * rows * sizeof(double);
+  if (frandom_thr) bytes += 3.0 * rows * sizeof(double);
   return bytes;
 }

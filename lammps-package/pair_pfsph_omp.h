@@ -55,9 +55,10 @@ class PairPfsphOMP : public PairPfsph {
   double *f_thr;         // nextra x nmax_thr x 3
   double *eatom_thr;     // nextra x nmax_thr, when per-atom energy is asked for
   double *vatom_thr;     // nextra x nmax_thr x 6, when per-atom virial is asked for
+  double *frandom_thr;  // nextra x nmax_thr x 3, when the noise is on
   std::vector<ThreadTally> tallies;
 
-  void grow_thread_arrays(int nthreads);
+  void grow_thread_arrays(int nthreads, bool noise);
   void free_thread_arrays();
 };
 

@@ -27,10 +27,12 @@
 
 #include "fix_pfsph_density.h"
 #include "pair_pfsph.h"
+#include "pfsph_random.h"
 
 #include "atom.h"
 #include "force.h"
 #include "neigh_list.h"
+#include "update.h"
 
 #include <cmath>
 
@@ -62,10 +64,17 @@ inline PairMasses pair_masses(const Atom *atom)
 /* ----------------------------------------------------------------------
    forces of the pairs of ilist[iifrom..iito) into f (nall x 3, flat);
    energy and virial of each pair inside the cutoff go to tally(...), with
-   the arguments of Pair::ev_tally_xyz less ecoul
+   the arguments of Pair::ev_tally_xyz less ecoul.  With noise.amplitude > 0
+   each pair also gets its random force (docs/model.md, fluctuating pfsph):
+     F^R_ij = +-sqrt(2 kB T zeta_ij / dt) xi_ij,   zeta_ij = -fvisc >= 0
+   the friction coefficient of the pair's Morris viscosity, xi_ij the pair's
+   random 3-vector (pfsph_random.h), + on the atom of the smaller ID; the
+   random forces go into f and, once more, into noise.f_random
 ------------------------------------------------------------------------- */
 
-template <class Tally> void PairPfsph::eval(int iifrom, int iito, int eflag, double *const f, Tally &tally)
+template <class Tally>
+void PairPfsph::eval(int iifrom, int iito, int eflag, double *const f, const Noise &noise,
+                     Tally &tally)
 {
   // W2 has the support of W when cohesion f2 = 1 (the default): one kernel less per pair
   const bool w2_is_w = kernel2.q_per_r == kernel.q_per_r;
@@ -73,34 +82,39 @@ template <class Tally> void PairPfsph::eval(int iifrom, int iito, int eflag, dou
   // (every F0_ij = 0, the default) run the loop they ran before it existed;
   // checked on every call, as fix adapt may switch it on or off
   const bool repulsion = repulsion_active();
+  const bool with_noise = noise.amplitude > 0.0;
   switch (pair_masses(atom)) {
     case MASS_UNIFORM:
-      eval_variant<Tally, MASS_UNIFORM>(w2_is_w, repulsion, iifrom, iito, eflag, f, tally);
+      if (with_noise) eval_variant<Tally, MASS_UNIFORM, true>(w2_is_w, repulsion, iifrom, iito, eflag, f, noise, tally);
+      else eval_variant<Tally, MASS_UNIFORM, false>(w2_is_w, repulsion, iifrom, iito, eflag, f, noise, tally);
       break;
     case MASS_PER_TYPE:
-      eval_variant<Tally, MASS_PER_TYPE>(w2_is_w, repulsion, iifrom, iito, eflag, f, tally);
+      if (with_noise) eval_variant<Tally, MASS_PER_TYPE, true>(w2_is_w, repulsion, iifrom, iito, eflag, f, noise, tally);
+      else eval_variant<Tally, MASS_PER_TYPE, false>(w2_is_w, repulsion, iifrom, iito, eflag, f, noise, tally);
       break;
     case MASS_PER_ATOM:
-      eval_variant<Tally, MASS_PER_ATOM>(w2_is_w, repulsion, iifrom, iito, eflag, f, tally);
+      if (with_noise) eval_variant<Tally, MASS_PER_ATOM, true>(w2_is_w, repulsion, iifrom, iito, eflag, f, noise, tally);
+      else eval_variant<Tally, MASS_PER_ATOM, false>(w2_is_w, repulsion, iifrom, iito, eflag, f, noise, tally);
       break;
   }
 }
 
-template <class Tally, int MASSES>
+template <class Tally, int MASSES, bool NOISE>
 void PairPfsph::eval_variant(bool w2_is_w, bool repulsion, int iifrom, int iito, int eflag,
-                             double *const f, Tally &tally)
+                             double *const f, const Noise &noise, Tally &tally)
 {
   if (w2_is_w) {
-    if (repulsion) eval_masses<Tally, MASSES, true, true>(iifrom, iito, eflag, f, tally);
-    else eval_masses<Tally, MASSES, true, false>(iifrom, iito, eflag, f, tally);
+    if (repulsion) eval_masses<Tally, MASSES, NOISE, true, true>(iifrom, iito, eflag, f, noise, tally);
+    else eval_masses<Tally, MASSES, NOISE, true, false>(iifrom, iito, eflag, f, noise, tally);
   } else {
-    if (repulsion) eval_masses<Tally, MASSES, false, true>(iifrom, iito, eflag, f, tally);
-    else eval_masses<Tally, MASSES, false, false>(iifrom, iito, eflag, f, tally);
+    if (repulsion) eval_masses<Tally, MASSES, NOISE, false, true>(iifrom, iito, eflag, f, noise, tally);
+    else eval_masses<Tally, MASSES, NOISE, false, false>(iifrom, iito, eflag, f, noise, tally);
   }
 }
 
-template <class Tally, int MASSES, bool W2_IS_W, bool REPULSION>
-void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Tally &tally)
+template <class Tally, int MASSES, bool NOISE, bool W2_IS_W, bool REPULSION>
+void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, const Noise &noise,
+                            Tally &tally)
 {
   // atom->x and atom->v are contiguous nmax x 3 blocks (memory->create)
   const double *const x = atom->x[0];
@@ -115,12 +129,21 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
   const double cutsq_global = cut_global * cut_global;
   const double q_per_r = kernel.q_per_r, q1_per_r = kernel1.q_per_r, q2_per_r = kernel2.q_per_r;
   const double dwdr_scale = kernel.alpha * kernel.q_per_r;
+  const tagint *const tag = atom->tag;
+  const uint32_t seed32 = noise.seed;
+  const uint64_t step = noise.step;
+  const double noise_amplitude = noise.amplitude;
+  double *const fr = noise.f_random;
 
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
   double bfx[PAIR_BLOCK], bfy[PAIR_BLOCK], bfz[PAIR_BLOCK], bev[PAIR_BLOCK];
+  // the random words and forces of the block's pairs
+  constexpr int NB = NOISE ? PAIR_BLOCK : 1;
+  uint32_t bwx[NB], bwy[NB], bwz[NB];
+  double brx[NB], bry[NB], brz[NB];
 
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
@@ -138,16 +161,40 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
     const double *rep_rc_i = rep_rc[itype];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
+    const tagint itag = tag[i];
     double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
+    double rxtmp = 0.0, rytmp = 0.0, rztmp = 0.0;
 
     for (int jfrom = 0; jfrom < jnum; jfrom += PAIR_BLOCK) {
       const int nblock = jnum - jfrom < PAIR_BLOCK ? jnum - jfrom : PAIR_BLOCK;
       const int *const jblock = jlist + jfrom;
 
+      if (NOISE) {
+        // the random words of the block's pairs, in a loop of 32-bit integer
+        // lanes of its own (in the force loop's 64-bit lanes the compiler
+        // multiplies 64 x 64 bits).  The pair's words are keyed on its IDs in
+        // order, and complemented (the vector negated) when i has the larger
+        // ID, so every rank and thread gives the pair the same force
+#pragma omp simd
+        for (int k = 0; k < nblock; k++) {
+          const tagint jtag = tag[jblock[k] & NEIGHMASK];
+          const bool i_first = itag < jtag;
+          const tagint lo = i_first ? itag : jtag, hi = i_first ? jtag : itag;
+          // 32-bit IDs (LAMMPS_SMALLBIG) have no high word: the loop stays in 32-bit lanes
+          const uint32_t high = sizeof(tagint) > 4 ? PFSPH::id_high_word((uint64_t) lo, (uint64_t) hi) : 0u;
+          uint32_t wx, wy, wz;
+          PFSPH::pair_noise_words(seed32, high, (uint32_t) lo, (uint32_t) hi, step, wx, wy, wz);
+          const uint32_t flip = i_first ? 0u : ~0u;
+          bwx[k] = wx ^ flip;
+          bwy[k] = wy ^ flip;
+          bwz[k] = wz ^ flip;
+        }
+      }
+
       // every neighbour is evaluated: beyond the support h the clamped kernels
       // are exactly 0.  Coincident atoms have no direction: rinv = 0 makes
       // their pair add exactly nothing.
-#pragma omp simd reduction(+ : fxtmp, fytmp, fztmp)
+#pragma omp simd reduction(+ : fxtmp, fytmp, fztmp, rxtmp, rytmp, rztmp)
       for (int k = 0; k < nblock; k++) {
         const int j = jblock[k] & NEIGHMASK;
         const double delx = xtmp - x[3 * j + 0];
@@ -173,9 +220,25 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
         const double fpair = (fcentral - mimj_dwdr * (p_rho2_i + p_rho2[j])) * rinv;
         const double fvisc = 2.0 * mu_i[jtype] * mimj_dwdr * rinv * inv_rhoi * inv_rho[j];
 
-        const double fx = delx * fpair + fvisc * (vxtmp - v[3 * j + 0]);
-        const double fy = dely * fpair + fvisc * (vytmp - v[3 * j + 1]);
-        const double fz = delz * fpair + fvisc * (vztmp - v[3 * j + 2]);
+        double fx = delx * fpair + fvisc * (vxtmp - v[3 * j + 0]);
+        double fy = dely * fpair + fvisc * (vytmp - v[3 * j + 1]);
+        double fz = delz * fpair + fvisc * (vztmp - v[3 * j + 2]);
+        if (NOISE) {
+          // fvisc = -zeta_ij <= 0, exactly 0 beyond h
+          const double amp = noise_amplitude * sqrt(PFSPH::clamp_zero(-fvisc));
+          const double rx = amp * PFSPH::unit_variance_uniform(bwx[k]);
+          const double ry = amp * PFSPH::unit_variance_uniform(bwy[k]);
+          const double rz = amp * PFSPH::unit_variance_uniform(bwz[k]);
+          fx += rx;
+          fy += ry;
+          fz += rz;
+          brx[k] = rx;
+          bry[k] = ry;
+          brz[k] = rz;
+          rxtmp += rx;
+          rytmp += ry;
+          rztmp += rz;
+        }
         bfx[k] = fx;
         bfy[k] = fy;
         bfz[k] = fz;
@@ -190,6 +253,11 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
           f[3 * j + 0] -= bfx[k];
           f[3 * j + 1] -= bfy[k];
           f[3 * j + 2] -= bfz[k];
+          if (NOISE) {
+            fr[3 * j + 0] -= brx[k];
+            fr[3 * j + 1] -= bry[k];
+            fr[3 * j + 2] -= brz[k];
+          }
         }
       }
 
@@ -229,6 +297,11 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, Ta
     f[3 * i + 0] += fxtmp;
     f[3 * i + 1] += fytmp;
     f[3 * i + 2] += fztmp;
+    if (NOISE) {
+      fr[3 * i + 0] += rxtmp;
+      fr[3 * i + 1] += rytmp;
+      fr[3 * i + 2] += rztmp;
+    }
   }
 }
 
