@@ -163,3 +163,31 @@ def test_bad_noise_settings_are_refused(tmp_path, words, message):
     (tmp_path / "bad.lmp").write_text(text)
     run = run_lammps(tmp_path / "bad.lmp", tmp_path, vars={"decks": DECK.parent}, check=False)
     assert run.returncode != 0 and "ERROR" in run.output and message in run.output, run.output[-2000:]
+
+
+def test_the_generator_is_philox4x32_10(tmp_path):
+    """pfsph_random.h against the known-answer vectors of Philox4x32-10 (Random123's kat_vectors)."""
+    import shutil
+    import subprocess
+
+    compiler = shutil.which("c++") or shutil.which("g++")
+    if compiler is None:
+        pytest.skip("no C++ compiler")
+    source = tmp_path / "kat.cpp"
+    source.write_text(
+        '#include "pfsph_random.h"\n#include <cstdio>\n'
+        "static void one(uint32_t c0, uint32_t c1, uint32_t c2, uint32_t c3, uint32_t k0, uint32_t k1) {\n"
+        "  PFSPH::philox4x32(c0, c1, c2, c3, k0, k1); std::printf(\"%08x %08x %08x %08x\\n\", c0, c1, c2, c3);\n}\n"
+        "int main() {\n  one(0, 0, 0, 0, 0, 0);\n"
+        "  one(0xffffffffu, 0xffffffffu, 0xffffffffu, 0xffffffffu, 0xffffffffu, 0xffffffffu);\n"
+        "  one(0x243f6a88u, 0x85a308d3u, 0x13198a2eu, 0x03707344u, 0xa4093822u, 0x299f31d0u);\n"
+        "  std::printf(\"%.17g %.17g\\n\", PFSPH::unit_variance_uniform(12345u), PFSPH::unit_variance_uniform(~12345u));\n}\n")
+    include = DECK.parents[2] / "lammps-package"
+    subprocess.run([compiler, "-O2", "-std=c++17", f"-I{include}", str(source), "-o", str(tmp_path / "kat")],
+                   check=True, capture_output=True)
+    out = subprocess.run([str(tmp_path / "kat")], check=True, capture_output=True, text=True).stdout.splitlines()
+    assert out[:3] == ["6627e8d5 e169c58d bc57ac4c 9b00dbd8", "408f276d 41c83b0e a20bc7c6 6d5451fd",
+                       "d16cfe09 94fdcceb 5001e420 24126ea1"]
+    # the complement of a word is exactly the negative number (the pair's vector seen from its other atom)
+    a, b = map(float, out[3].split())
+    assert a == -b and abs(a) < 3 ** 0.5
