@@ -451,6 +451,10 @@ calibration:
     sizes:
       smoke: {table: roughness/reduced_wall_smoke.csv, runtime: 10, mem_mb: 1000}
       laptop: {table: roughness/reduced_wall.csv, runtime: 120, mem_mb: 4000}
+  viscosity:
+    sizes:
+      smoke: {table: viscosity/viscosity_smoke.csv, runtime: 10, mem_mb: 1000}
+      laptop: {table: viscosity/viscosity.csv, runtime: 60, mem_mb: 2000}
   structure:
     sizes:
       smoke: {table: structure/summary_smoke.csv, runtime: 10, mem_mb: 1000,

@@ -170,17 +170,17 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, co
       const int *const jblock = jlist + jfrom;
 
       if (NOISE) {
-        // the random words of the block's pairs, in a loop of 32-bit integer
-        // lanes of its own (in the force loop's 64-bit lanes the compiler
-        // multiplies 64 x 64 bits).  The pair's words are keyed on its IDs in
-        // order, and complemented (the vector negated) when i has the larger
-        // ID, so every rank and thread gives the pair the same force
+        // the random words of the block's pairs, in a SIMD loop of their own
+        // (integer work only, apart from the force arithmetic).  The pair's
+        // words are keyed on its IDs in order, and complemented (the vector
+        // negated) when i has the larger ID, so every rank and thread gives the
+        // pair the same force
 #pragma omp simd
         for (int k = 0; k < nblock; k++) {
           const tagint jtag = tag[jblock[k] & NEIGHMASK];
           const bool i_first = itag < jtag;
           const tagint lo = i_first ? itag : jtag, hi = i_first ? jtag : itag;
-          // 32-bit IDs (LAMMPS_SMALLBIG) have no high word: the loop stays in 32-bit lanes
+          // 32-bit IDs (LAMMPS_SMALLBIG) have no high word
           const uint32_t high = sizeof(tagint) > 4 ? PFSPH::id_high_word((uint64_t) lo, (uint64_t) hi) : 0u;
           uint32_t wx, wy, wz;
           PFSPH::pair_noise_words(seed32, high, (uint32_t) lo, (uint32_t) hi, step, wx, wy, wz);

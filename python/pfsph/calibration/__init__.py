@@ -25,7 +25,9 @@ the pressure in shells), ``sigma-slab`` (planar slabs: sigma(s_ff) and its setup
 ``contact-angle`` (theta0(s_sf), section 3.2), ``low-angles`` (other walls for the paper's 25 and 40 deg),
 ``film-map`` (films on prewetted walls, Fig. 12 as a map), ``stability-map`` (docs/stability.md),
 ``convergence`` (the resolution and hold sequences of docs/convergence.md) and ``structure`` (is the fluid at
-rest a liquid: docs/model.md section 11) and ``reduced-wall`` (the reduced rough wall against the full one).
+rest a liquid: docs/model.md section 11), ``reduced-wall`` (the reduced rough wall against the full one)
+and ``viscosity`` (the shear viscosity of fluctuating pfsph from decaying shear waves: docs/model.md
+section 12).
 
 :func:`run` is one case (the rule ``calibration_case``: ``python -m pfsph.calibration run ...``), :func:`table`
 the size's table from the cases' records (the table rules), in case order, so it is the same whatever order
@@ -58,6 +60,7 @@ CAMPAIGNS = {
     "convergence": "convergence",
     "structure": "structure",
     "reduced-wall": "reduced_wall",
+    "viscosity": "viscosity",
 }
 #: the columns :func:`run` adds to every row
 RECORD = ("campaign", "size", "case", "host")

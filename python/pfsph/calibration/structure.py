@@ -32,7 +32,8 @@ SIZES = ("smoke", "laptop")
 DECKS = ("bulk_structure.lmp", "surface_tension.lmp")
 EXTRA = ("gr", "msd", "shear")
 #: the runs of docs/model.md section 11: the two starts, each with the Langevin remedy, the noise probes
-#: on a 6^3-cell bulk, and the interior of a free drop of R = 4 h
+#: on a 6^3-cell bulk, and the interior of a free drop of R = 4 h; and of section 12: the two starts with
+#: the pair style's thermal noise at four temperatures
 PROBE = {"cells": 6, "eq": 1000, "rest": 1000, "hold": 1000}
 CASES = {
     "fcc": {"start": "fcc"},
@@ -41,6 +42,9 @@ CASES = {
     "random_noise0.003": {"start": "random", "noise": 0.003, "gamma": 0.05},
     **{f"probe_fcc_n{n:g}": {"start": "fcc", "noise": n, **PROBE} for n in (0.001, 0.003, 0.01, 0.03)},
     "drop_R4": {"R": 4, "equil": 1000, "steps": 2000, "every": 200},
+    # fluctuating pfsph (docs/model.md §12): the pair style's own noise, both starts, four temperatures
+    **{f"{start}_T{T:g}": {"start": start, "temperature": T, "gamma": 0.05}
+       for T in (1e-4, 2e-4, 3e-4, 1e-3) for start in ("fcc", "random")},
 }
 #: CI: a 5^3-cell bulk, briefly, and a small drop (the chain, not the physics)
 SMOKE = {
