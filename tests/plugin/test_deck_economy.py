@@ -52,9 +52,9 @@ def drop_data(tmp_path_factory):
     return path
 
 
-def run_sessile(folder, data, economy, wallstore, nprocs=1):
+def run_sessile(folder, data, economy, wallstore, nprocs=1, **more):
     variables = {**SESSILE_VARS, "data": data, "economy": economy, "wallstore": wallstore,
-                 "params": include_path("calibrated"), "inputs": SESSILE.parent}
+                 "params": include_path("calibrated"), "inputs": SESSILE.parent, **more}
     run = run_lammps(SESSILE.read_text(), folder, nprocs=nprocs, vars=variables, name="sessile.lmp", timeout=300)
     return run.log, read_dump(folder / "sessile.final.txt")
 
@@ -82,6 +82,20 @@ def test_sessile_trajectories_agree_with_and_without_the_economy(sessile_runs):
     assert not ECONOMY_RE.search(sessile_runs["no"][0])
     # the final state holds every atom (the store gives its atoms back at the end of each run)
     assert len(sessile_runs["store"][1]["id"]) == len(no["id"])
+
+
+def test_the_noise_is_the_same_with_and_without_the_economy(drop_data, tmp_path):
+    """Fluctuating pfsph (``-var temperature``, pfsph_model.lmp): the random force of a pair is keyed on its IDs,
+    not on where the atoms are stored, so the fluid's trajectory is the same with the wall left out of the lists
+    and out of LAMMPS's arrays (the store), on 1 and 2 ranks."""
+    noise = {"temperature": 3e-4, "noise_seed": 11}
+    log, base = run_sessile(tmp_path / "no", drop_data, "no", "no", **noise)
+    assert "temperature 0.0003 seed 11" in log
+    quiet = run_sessile(tmp_path / "quiet", drop_data, "no", "no")[1]
+    assert compare_fluid(base, quiet)[1] > 1e-3  # the noise acts
+    for name, how, nprocs in (("store", ("yes", "yes"), 1), ("store2", ("yes", "yes"), 2)):
+        pos, vel = compare_fluid(run_sessile(tmp_path / name, drop_data, *how, nprocs=nprocs, **noise)[1], base)
+        assert pos < TOL and vel < TOL, (name, pos, vel)
 
 
 def test_sessile_dumps_hold_the_fluid_and_the_wall_patch(sessile_runs, sessile_base):
