@@ -20,7 +20,8 @@ VERSIONS="${PFSPH_LAMMPS:-2025}"
 SYNTAX="${PFSPH_SYNTAX-2021}"
 
 t_all=$SECONDS
-CORE=(tests/plugin/test_reference_forces.py tests/plugin/test_parallel.py tests/plugin/test_restart_adapt.py)
+CORE=(tests/plugin/test_reference_forces.py tests/plugin/test_parallel.py tests/plugin/test_restart_adapt.py
+      tests/plugin/test_noise.py)
 WHEEL_PLUGIN="$("$PY" -c 'from pfsph.plugin import plugin_path; print(plugin_path())')"
 WHEEL_LMP="$(dirname "$PY")/lmp"
 

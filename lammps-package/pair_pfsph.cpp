@@ -98,7 +98,7 @@ void PairPfsph::compute(int eflag, int vflag)
   SerialTally tally{this};
   const Noise noise = noise_of_this_step();
   eval(0, list->inum, eflag, atom->f ? atom->f[0] : nullptr, noise, tally);
-  if (noise.amplitude > 0.0 && force->newton_pair) comm->reverse_comm(this);
+  if (noise.amplitude > 0.0 && force->newton_pair) PFSPH::reverse_comm(comm, this);
 
   if (vflag_fdotr) virial_fdotr_compute();
 }

@@ -26,6 +26,7 @@
 
 #include "pair_pfsph_omp.h"
 
+#include "pfsph_lammps_compat.h"
 #include "pfsph_omp.h"
 #include "pfsph_pair_loops.h"
 
@@ -124,7 +125,7 @@ void PairPfsphOMP::compute(int eflag, int vflag)
     }
   }
 
-  if (noise.amplitude > 0.0 && force->newton_pair) comm->reverse_comm(this);
+  if (noise.amplitude > 0.0 && force->newton_pair) PFSPH::reverse_comm(comm, this);
 
   for (int t = 0; t < nthreads; t++) {
     eng_vdwl += tallies[t].eng_vdwl;

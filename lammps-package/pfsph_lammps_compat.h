@@ -27,6 +27,7 @@
 #include "error.h"
 #include "fix.h"
 #include "modify.h"
+#include "pair.h"
 #include "utils.h"
 
 #include <cstring>
@@ -81,6 +82,15 @@ inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Fix *fix)
   comm->reverse_comm_fix(fix);
 #else
   comm->reverse_comm(fix);
+#endif
+}
+
+inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
+{
+#if PFSPH_LEGACY_LAMMPS_API
+  comm->reverse_comm_pair(pair);
+#else
+  comm->reverse_comm(pair);
 #endif
 }
 

@@ -69,7 +69,11 @@ def test_bulk_at_rest_holds_the_temperature(tmp_path):
 def test_ranks_and_threads_give_the_same_run(tmp_path, how, nprocs, extra):
     newton = "off" if "newton off" in how else "on"
     one = state(bulk(tmp_path / "one", newton=newton))
-    other = bulk(tmp_path / "other", nprocs=nprocs, extra_args=extra, newton=newton)
+    other = run_lammps(DECK, tmp_path / "other", nprocs=nprocs, vars={"T": T, "newton": newton}, extra_args=extra,
+                       timeout=300, check=False)
+    if extra and other.returncode != 0 and "omp" in other.output and "package" in other.output.lower():
+        pytest.skip("this LAMMPS has no OPENMP package")  # a from-source build without it (docs/cluster.md)
+    other.check_returncode()
     if extra:
         assert "pfsph/omp" in other.log
     for a, b in zip(one, state(other)):
