@@ -182,6 +182,14 @@ target_compile_definitions(pfsphstyles PRIVATE PFSPH_LAMMPS_VERSION="${PFSPH_LAM
 message(STATUS "pfsph: plugin built for LAMMPS version '${PFSPH_LAMMPS_VERSION}' (${PFSPH_LAMMPS_VERSION_NUMBER})")
 
 install(TARGETS pfsphplugin pfsphstyles LIBRARY DESTINATION ${PFSPH_INSTALL_DIR})
+# the compiler and flags the styles were built with, beside them: pfsph bench prints them with its ratios
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _pfsph_build_type)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pfsph_build_flags.txt CONTENT
+"compiler: ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}
+build type: ${CMAKE_BUILD_TYPE}
+flags: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_pfsph_build_type}} $<JOIN:$<TARGET_PROPERTY:pfsphstyles,COMPILE_OPTIONS>, >
+")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pfsph_build_flags.txt DESTINATION ${PFSPH_INSTALL_DIR})
 
 # pip install: the input decks travel with the Python package (pfsph/inputs)
 if(SKBUILD)

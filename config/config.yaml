@@ -187,8 +187,9 @@ sizes:
       ranks: 1                   # many 1-core jobs: no load imbalance, no MPI
       mem_mb: 3000
       runtime: 240
+      # balance: with ranks > 1, fix balance follows the sliding drop (docs/cluster.md, "Load balancing")
       vars: {s_sf: "{s_sf}", alpha: "{alpha}", mu: "{mu}", eq: 500, land: 1500, settle: 1000, hold: 1000,
-             tilt: 1000, steps: 20000, restart_every: 2000, every: 200}
+             tilt: 1000, steps: 20000, restart_every: 2000, every: 200, balance: dynamic}
 
 # =====================================================================================================
 # Sections 5 and 6 and Fig. 16: sliding drops on prewetted walls (section 5, Figs. 13-15) and on rough
@@ -299,7 +300,7 @@ prewetted:                       # section 5: the drop slides over a film of thi
       mem_mb: 4000
       runtime: 720
       vars: {s_sf: "{s_sf}", ssf0: "{ssf0}", alpha: "{alpha}", mu: "{mu}", eq: 500, land: 1500, settle: 1000,
-             hold: 1000, tilt: 1000, steps: 20000, restart_every: 2000, every: 200}
+             hold: 1000, tilt: 1000, steps: 20000, restart_every: 2000, every: 200, balance: dynamic}
 
 rough:                           # section 6: self-affine rough walls of Hurst exponent zeta, and the smooth wall
   deck: sliding_drop.lmp
@@ -387,7 +388,7 @@ rough:                           # section 6: self-affine rough walls of Hurst e
       mem_mb: 4000
       runtime: 480
       vars: {s_sf: "{s_sf}", ssf0: "{ssf0}", alpha: "{alpha}", mu: "{mu}", eq: 500, land: 1500, settle: 1000,
-             hold: 1000, tilt: 1000, steps: 20000, restart_every: 2000, every: 200}
+             hold: 1000, tilt: 1000, steps: 20000, restart_every: 2000, every: 200, balance: dynamic}
 
 regime:                          # Fig. 16: Re_max against s_sf, dry and prewetted, classified by the trailing film
   # A run leaves a trailing film when it lost more than `film_threshold` of its mass to the wall between

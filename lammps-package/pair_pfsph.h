@@ -121,6 +121,10 @@ class PairPfsph : public Pair {
       }
       pair->ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
     }
+    // true when a step asks for the global energy alone (thermo steps, and every step of a
+    // fix driven by a variable): the pair loop then sums it in its vectorised energy loop
+    bool energy_only() const { return pair->eflag_global && !pair->vflag_either && !pair->eflag_atom; }
+    void add_energy(double evdwl) const { pair->eng_vdwl += evdwl; }
   };
 
   void allocate();

@@ -48,6 +48,8 @@ class PairPfsphOMP : public PairPfsph {
     double *vatom = nullptr;    // nall x 6, flat
     void operator()(int i, int j, int nlocal, int newton_pair, double evdwl, double fx, double fy,
                     double fz, double delx, double dely, double delz);
+    bool energy_only() const { return eflag_global && !eflag_atom && !vflag_global && !vflag_atom; }
+    void add_energy(double evdwl) { eng_vdwl += evdwl; }
   };
 
   int nmax_thr;          // rows of each private array

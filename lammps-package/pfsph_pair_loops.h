@@ -139,6 +139,13 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, co
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  // a step that asks for the global energy alone sums it in the vectorised energy loop,
+  // weighted as Pair::ev_tally_xyz weighs it (half for a ghost j with newton off), and
+  // calls no tally per pair; the sum goes to the tally once, after the loop
+  const bool energy_only = evflag && tally.energy_only();
+  const double r_per_q1 = 1.0 / q1_per_r, r_per_q2 = 1.0 / q2_per_r;
+  double energy_sum = 0.0;
+
   double bfx[PAIR_BLOCK], bfy[PAIR_BLOCK], bfz[PAIR_BLOCK], bev[PAIR_BLOCK];
   // the random words and forces of the block's pairs
   constexpr int NB = NOISE ? PAIR_BLOCK : 1;
@@ -261,7 +268,29 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, co
         }
       }
 
-      if (evflag) {
+      if (energy_only) {
+        double esum = 0.0;
+#pragma omp simd reduction(+ : esum)
+        for (int k = 0; k < nblock; k++) {
+          const int j = jblock[k] & NEIGHMASK;
+          const double delx = xtmp - x[3 * j + 0];
+          const double dely = ytmp - x[3 * j + 1];
+          const double delz = ztmp - x[3 * j + 2];
+          const int jtype = type[j];
+          const double rsq = delx * delx + dely * dely + delz * delz;
+          const double r = sqrt(rsq);
+          double e = coh1_i[jtype] * PFSPH::kernel_shape_tail(q1_per_r * r) * r_per_q1 +
+              coh2_i[jtype] * PFSPH::kernel_shape_tail(q2_per_r * r) * r_per_q2;
+          if (REPULSION) {
+            const double t = PFSPH::clamp_zero(1.0 - r * rep_inv_i[jtype]);
+            e += rep_f0_i[jtype] * rep_rc_i[jtype] * t * t * t / 3.0;
+          }
+          const double weight = (rsq == 0.0 || rsq >= cutsq_global) ? 0.0
+              : (newton_pair || j < nlocal) ? 1.0 : 0.5;
+          esum += weight * e;
+        }
+        energy_sum += esum;
+      } else if (evflag) {
         if (eflag) {
           // the pair energies of the block, vectorised as the forces are: the cohesion potential
           // U(r) of cohesion_energy() and the repulsion's of repulsion_energy(), the same
@@ -303,6 +332,7 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, co
       fr[3 * i + 2] += rztmp;
     }
   }
+  if (energy_only) tally.add_energy(energy_sum);
 }
 
 /* ----------------------------------------------------------------------

@@ -75,11 +75,60 @@ TARGET_SPEEDUP = 1.8
 TARGET_SIZE_SPREAD = 1.3
 
 
-def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path, threads: int = 0) -> dict:
+def _cmake_cache(path: Path) -> dict:
+    """``{KEY: value}`` of a CMakeCache.txt (``KEY:TYPE=value`` lines)."""
+    out = {}
+    for line in path.read_text(errors="replace").splitlines():
+        if line and not line.startswith(("#", "//")) and "=" in line and ":" in line.split("=", 1)[0]:
+            key, value = line.split("=", 1)
+            out[key.split(":", 1)[0]] = value
+    return out
+
+
+def build_flags(lmp: Path | None = None) -> list[str]:
+    """What the LAMMPS styles and the pfsph styles of a run were compiled with, one line each.
+
+    ``lmp`` None: the environment's LAMMPS (the PyPI wheel, whose own styles carry the wheel's build
+    flags, which it does not record) and the installed plugin (``pfsph_build_flags.txt``, written by this
+    project's CMake build beside the styles).  Another ``lmp``: the CMakeCache.txt of its build folder (its
+    folder or the one above), for LAMMPS's styles; an in-tree pfsph build (cmake/pfsph-in-tree.cmake) adds
+    its own options to pfsph's sources only.
+    """
+    if lmp is None:
+        from .plugin import plugin_dir
+
+        flags = Path(plugin_dir()) / "pfsph_build_flags.txt"
+        plugin = (" ".join(flags.read_text().split()) if flags.is_file()
+                  else "not recorded (a plugin built before pfsph_build_flags.txt existed)")
+        return ["LAMMPS styles (sph/taitwater/morris, mdpd): the PyPI wheel's build (flags not recorded; a "
+                "generic x86-64 build)", f"pfsph styles (plugin): {plugin}"]
+    lmp = Path(lmp).resolve()
+    for folder in (lmp.parent, lmp.parent.parent):
+        cache = folder / "CMakeCache.txt"
+        if cache.is_file():
+            c = _cmake_cache(cache)
+            kind = c.get("CMAKE_BUILD_TYPE", "")
+            flags = " ".join(f for f in (c.get("CMAKE_CXX_FLAGS", ""), c.get(f"CMAKE_CXX_FLAGS_{kind.upper()}", ""))
+                             if f)
+            omp = " -fopenmp (BUILD_OMP)" if c.get("BUILD_OMP", "").lower() in ("on", "1", "true", "yes") else ""
+            lines = [f"LAMMPS styles: {c.get('CMAKE_CXX_COMPILER', '?')}, build type {kind or '-'}: {flags}{omp} "
+                     f"({cache})"]
+            if "pfsph-in-tree.cmake" in c.get("CMAKE_PROJECT_lammps_INCLUDE", ""):
+                lines.append(f"pfsph styles (in-tree): the same{omp} plus -fno-math-errno -fopenmp-simd "
+                             "(cmake/pfsph-in-tree.cmake)")
+            else:
+                lines.append("pfsph styles: as that build loads them (a plugin: its own build's flags)")
+            return lines
+    return [f"LAMMPS {lmp}: no CMakeCache.txt in its folder or the one above: flags unknown"]
+
+
+def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path, threads: int = 0,
+              lmp: Path | None = None) -> dict:
     """Run one model and return its loop time, particle-steps per second and memory per particle.
 
     ``threads`` = 0 runs the plain styles; ``threads`` >= 1 the /omp styles on that many
-    OpenMP threads per rank (``-sf omp -pk omp threads``).
+    OpenMP threads per rank (``-sf omp -pk omp threads``).  ``lmp``: another LAMMPS executable
+    (a build from source) instead of the environment's.
     """
     extra_args, extra_env = (), None
     if threads:
@@ -88,7 +137,7 @@ def run_model(model: str, cells: int, steps: int, ranks: int, workdir: Path, thr
     run = run_deck(find_deck(DECK), workdir, nprocs=ranks, log_name="none", timeout=3600,
                    variables={"model": MODELS[model], "cells": cells, "steps": steps,
                               "params": include_path("paper")},
-                   extra_args=extra_args, extra_env=extra_env)
+                   extra_args=extra_args, extra_env=extra_env, lmp=lmp)
     try:
         loop = loop_summary(run.output)
     except LogError as exc:
@@ -224,6 +273,10 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench") -> 
     parser.add_argument("--sizes", type=int, nargs="+", default=[8, 16, 32, 64],
                         help="fcc cells per side of the sizes table (8 -> 2,048 ... 64 -> 1,048,576 particles)")
     parser.add_argument("--json", type=Path, help="also write every run and the summary here")
+    parser.add_argument("--lmp", type=Path,
+                        help="another LAMMPS executable to run (e.g. a build from source with pfsph in-tree, "
+                             "where pfsph and sph/taitwater share the compiler flags), under the mpiexec beside "
+                             "it or on PATH")
     args = parser.parse_args(argv)
     if args.cells < 3 or args.steps < 1 or min(args.ranks) < 1 or args.repeats < 1 or min(args.sizes) < 3:
         parser.error("need --cells >= 3, --sizes >= 3, --steps >= 1, ranks >= 1 and --repeats >= 1")
@@ -239,7 +292,7 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench") -> 
     with tempfile.TemporaryDirectory(prefix="pfsph-bench-") as tmp:
         def run(cfg):
             nonlocal version
-            res = run_model(*cfg[:4], Path(tmp), threads=cfg[4])
+            res = run_model(*cfg[:4], Path(tmp), threads=cfg[4], lmp=args.lmp)
             version = version or res.get("lammps")
             res.pop("lammps", None)
             return res
@@ -299,7 +352,11 @@ def main(argv: list[str] | None = None, prog: str = "python -m pfsph.bench") -> 
             print("\nwall: the wall's share of a step, with and without fix pfsph/wall/active (pfsph.bench_wall)")
             bench_wall.main(["--repeats", str(args.repeats), "--csv", str(Path(tmp) / "wall_economy.csv")])
 
-    print(f"\nLAMMPS {version or '?'} (PyPI wheel, MPICH); pfsph plugin built for this CPU (-DPFSPH_NATIVE=ON)")
+    where = f"{args.lmp}" if args.lmp else "PyPI wheel, MPICH; the pfsph plugin"
+    print(f"\nLAMMPS {version or '?'} ({where}); compiler flags of the ratios' two sides:")
+    doc["builds"] = build_flags(args.lmp)
+    for line in doc["builds"]:
+        print(f"  {line}")
     rows = targets(summary, hybrid, sizes)
     if rows:
         print("\ntargets (docs/performance.md):")

@@ -43,10 +43,24 @@ class RunResult:
     wall_seconds: float | None
 
 
-def lmp_command(nprocs: int = 1) -> list[str]:
-    """``lmp`` of the active environment, behind ``mpiexec -n nprocs`` when nprocs > 1."""
+def lmp_command(nprocs: int = 1, lmp: str | Path | None = None) -> list[str]:
+    """``lmp`` of the active environment, behind ``mpiexec -n nprocs`` when nprocs > 1.
+
+    ``lmp`` names another LAMMPS executable (e.g. a build from source, as ``pfsph bench --lmp``); it runs
+    under the ``mpiexec`` beside it or on PATH (its own MPI), never the environment's MPICH.
+    """
     if nprocs < 1:
         raise ParameterError(f"nprocs must be >= 1, not {nprocs}")
+    if lmp is not None:
+        path = Path(lmp)
+        if not (path.is_file() and os.access(path, os.X_OK)):
+            raise MissingFileError(f"lmp = {str(lmp)!r} is no executable file")
+        if nprocs == 1:
+            return [str(path)]
+        mpiexec = shutil.which("mpiexec", path=str(path.parent)) or shutil.which("mpiexec")
+        if mpiexec is None:
+            raise MissingFileError(f"no 'mpiexec' beside {str(lmp)!r} or on PATH")
+        return [mpiexec, "-n", str(nprocs), str(path)]
     bindir = str(Path(sys.executable).parent)
     lmp = shutil.which("lmp", path=bindir) or shutil.which("lmp")
     if lmp is None:
@@ -61,7 +75,7 @@ def lmp_command(nprocs: int = 1) -> list[str]:
 
 def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress=False,
              log_name="log.lammps", timeout=None, params="calibrated", extra_args=(),
-             extra_env=None) -> RunResult:
+             extra_env=None, lmp=None) -> RunResult:
     """Run ``lmp -in deck`` in ``workdir``.
 
     Parameters
@@ -90,6 +104,10 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
         More ``lmp`` command-line arguments, e.g. ``["-sf", "omp", "-pk", "omp", "2"]``.
     extra_env : dict, optional
         Environment variables to set for the run (e.g. ``OMP_NUM_THREADS``).
+    lmp : str or Path, optional
+        Another LAMMPS executable (:func:`lmp_command`), run in the caller's environment as it is: the
+        installed plugin is not put on its ``LAMMPS_PLUGIN_PATH`` (a build from source has the styles
+        in itself, or its own plugin).
 
     Returns
     -------
@@ -107,7 +125,7 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
         raise MissingFileError(f"input deck {str(deck)!r} does not exist")
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    cmd = lmp_command(nprocs) + ["-in", str(deck), "-log", log_name, "-nocite"] + [str(a) for a in extra_args]
+    cmd = lmp_command(nprocs, lmp) + ["-in", str(deck), "-log", log_name, "-nocite"] + [str(a) for a in extra_args]
     variables = dict(variables or {})
     if params is not None and "params" not in variables:
         variables["params"] = include_path(params)
@@ -132,7 +150,7 @@ def run_deck(deck, workdir, variables=None, nprocs=1, total_steps=None, progress
 
         bar = tqdm(total=int(total_steps), unit="step", desc=deck.stem, leave=True)
     lines = []
-    env = lammps_environment()
+    env = lammps_environment() if lmp is None else dict(os.environ)
     env.update({str(k): str(v) for k, v in (extra_env or {}).items()})
     proc = subprocess.Popen(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, bufsize=1)

@@ -12,7 +12,7 @@ notice:
   downhill), the lists are rebuilt every ~10 steps, and at every rebuild most of the wall is left
   out while wall atoms join and (constant wall) leave the active group (the test asserts all of
   it from the deck's WALL ECONOMY line); a larger wall would only add inactive atoms.  The
-  summed wall's active zone reaches 2.2 h + up to 1.1 h of cell beyond the drop, too far for
+  summed wall's active zone reaches 2.1 h + up to 1.1 h of cell beyond the drop, too far for
   atoms to leave it on this wall in 500 steps: there the test asks only that atoms join;
 * (b) forces, densities and pressures of every fluid particle after ``run 0`` agree to 1e-12
   (and the densities of the wall atoms next to the fluid, summed wall); a negative control,
@@ -135,12 +135,13 @@ def test_the_drop_moves_lists_are_rebuilt_and_wall_atoms_switch(slide_pair):
     active_end, nwall, reach, rebuilds, joined, left = (float(g) for g in end.groups())
     active_start = int(setup.group(3))
     assert nwall == np.count_nonzero(last_yes["type"] == 2)
-    # reach = cutoff + skin, one more support for the summed wall
-    assert reach == pytest.approx(1.2 if params == "calibrated" else 2.2)
+    # reach = cutoff + skin (the decks' 0.1 h, inputs/start_or_resume.lmp), one more support for the
+    # summed wall
+    assert reach == pytest.approx(1.1 if params == "calibrated" else 2.1)
     assert rebuilds >= 30
     assert joined > active_start  # wall atoms joined after the first setup
     if params == "calibrated":
-        # and others left behind the drop; the summed wall's reach (2.2 h) is too long for that
+        # and others left behind the drop; the summed wall's reach (2.1 h) is too long for that
         # on this wall in 500 steps
         assert left > 0
         assert active_end < 0.4 * nwall  # most of the wall stayed out of the lists

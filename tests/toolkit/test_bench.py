@@ -67,3 +67,38 @@ def test_targets_report_met_and_missed():
 
 def test_equal_particle_steps_per_size():
     assert bench.steps_for(16) == 300 and bench.steps_for(8) == 2400 and bench.steps_for(64) == 20
+
+
+def test_the_flags_of_a_build_from_source_come_from_its_cmake_cache(tmp_path):
+    build = tmp_path / "build-intree"
+    build.mkdir()
+    lmp = build / "lmp"
+    lmp.write_text("#!/bin/sh\n")
+    lmp.chmod(0o755)
+    (build / "CMakeCache.txt").write_text(
+        "# For build in directory: x\n//Flags used by the CXX compiler\nCMAKE_CXX_FLAGS:STRING=-fPIC\n"
+        "CMAKE_CXX_FLAGS_RELEASE:STRING=-O3 -DNDEBUG\nCMAKE_BUILD_TYPE:STRING=Release\nBUILD_OMP:BOOL=on\n"
+        "CMAKE_CXX_COMPILER:FILEPATH=/usr/bin/c++\n"
+        "CMAKE_PROJECT_lammps_INCLUDE:UNINITIALIZED=/src/cmake/pfsph-in-tree.cmake\n")
+    lines = bench.build_flags(lmp)
+    assert "build type Release: -fPIC -O3 -DNDEBUG -fopenmp" in lines[0]
+    assert lines[1].startswith("pfsph styles (in-tree)") and "-fno-math-errno" in lines[1]
+    (build / "CMakeCache.txt").unlink()
+    assert "flags unknown" in bench.build_flags(lmp)[0]
+
+
+def test_the_installed_plugin_records_its_flags():
+    lines = bench.build_flags(None)
+    assert lines[1].startswith("pfsph styles (plugin): compiler: ") and "-fno-math-errno" in lines[1]
+
+
+def test_another_lmp_must_be_an_executable_file(tmp_path):
+    from pfsph.errors import MissingFileError
+    from pfsph.run import lmp_command
+
+    with pytest.raises(MissingFileError, match="no executable file"):
+        lmp_command(1, tmp_path / "nowhere" / "lmp")
+    exe = tmp_path / "lmp"
+    exe.write_text("#!/bin/sh\n")
+    exe.chmod(0o755)
+    assert lmp_command(1, exe) == [str(exe)]
