@@ -143,7 +143,6 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, co
   // weighted as Pair::ev_tally_xyz weighs it (half for a ghost j with newton off), and
   // calls no tally per pair; the sum goes to the tally once, after the loop
   const bool energy_only = evflag && tally.energy_only();
-  const double r_per_q1 = 1.0 / q1_per_r, r_per_q2 = 1.0 / q2_per_r;
   double energy_sum = 0.0;
 
   double bfx[PAIR_BLOCK], bfy[PAIR_BLOCK], bfz[PAIR_BLOCK], bev[PAIR_BLOCK];
@@ -171,6 +170,18 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, co
     const tagint itag = tag[i];
     double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
     double rxtmp = 0.0, rytmp = 0.0, rztmp = 0.0;
+    // the pair energy, for both energy loops below: the cohesion potential U(r) of
+    // cohesion_energy() and the repulsion's of repulsion_energy(), the same expressions;
+    // exactly 0 for a pair with s = 0 and F0 = 0
+    const auto pair_energy = [=](int jtype, double r) {
+      double e = coh1_i[jtype] * PFSPH::kernel_shape_tail(q1_per_r * r) / q1_per_r +
+          coh2_i[jtype] * PFSPH::kernel_shape_tail(q2_per_r * r) / q2_per_r;
+      if (REPULSION) {
+        const double t = PFSPH::clamp_zero(1.0 - r * rep_inv_i[jtype]);
+        e += rep_f0_i[jtype] * rep_rc_i[jtype] * t * t * t / 3.0;
+      }
+      return e;
+    };
 
     for (int jfrom = 0; jfrom < jnum; jfrom += PAIR_BLOCK) {
       const int nblock = jnum - jfrom < PAIR_BLOCK ? jnum - jfrom : PAIR_BLOCK;
@@ -276,15 +287,8 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, co
           const double delx = xtmp - x[3 * j + 0];
           const double dely = ytmp - x[3 * j + 1];
           const double delz = ztmp - x[3 * j + 2];
-          const int jtype = type[j];
           const double rsq = delx * delx + dely * dely + delz * delz;
-          const double r = sqrt(rsq);
-          double e = coh1_i[jtype] * PFSPH::kernel_shape_tail(q1_per_r * r) * r_per_q1 +
-              coh2_i[jtype] * PFSPH::kernel_shape_tail(q2_per_r * r) * r_per_q2;
-          if (REPULSION) {
-            const double t = PFSPH::clamp_zero(1.0 - r * rep_inv_i[jtype]);
-            e += rep_f0_i[jtype] * rep_rc_i[jtype] * t * t * t / 3.0;
-          }
+          const double e = pair_energy(type[j], sqrt(rsq));
           const double weight = (rsq == 0.0 || rsq >= cutsq_global) ? 0.0
               : (newton_pair || j < nlocal) ? 1.0 : 0.5;
           esum += weight * e;
@@ -292,24 +296,14 @@ void PairPfsph::eval_masses(int iifrom, int iito, int eflag, double *const f, co
         energy_sum += esum;
       } else if (evflag) {
         if (eflag) {
-          // the pair energies of the block, vectorised as the forces are: the cohesion potential
-          // U(r) of cohesion_energy() and the repulsion's of repulsion_energy(), the same
-          // expressions; both are exactly 0 for a pair with s = 0 and F0 = 0
+          // the pair energies of the block, vectorised as the forces are
 #pragma omp simd
           for (int k = 0; k < nblock; k++) {
             const int j = jblock[k] & NEIGHMASK;
             const double delx = xtmp - x[3 * j + 0];
             const double dely = ytmp - x[3 * j + 1];
             const double delz = ztmp - x[3 * j + 2];
-            const int jtype = type[j];
-            const double r = sqrt(delx * delx + dely * dely + delz * delz);
-            double e = coh1_i[jtype] * PFSPH::kernel_shape_tail(q1_per_r * r) / q1_per_r +
-                coh2_i[jtype] * PFSPH::kernel_shape_tail(q2_per_r * r) / q2_per_r;
-            if (REPULSION) {
-              const double t = PFSPH::clamp_zero(1.0 - r * rep_inv_i[jtype]);
-              e += rep_f0_i[jtype] * rep_rc_i[jtype] * t * t * t / 3.0;
-            }
-            bev[k] = e;
+            bev[k] = pair_energy(type[j], sqrt(delx * delx + dely * dely + delz * delz));
           }
         }
         for (int k = 0; k < nblock; k++) {

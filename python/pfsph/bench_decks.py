@@ -32,7 +32,6 @@ Nothing is asserted: this is a measurement.
 from __future__ import annotations
 
 import argparse
-import csv
 import statistics
 import subprocess
 import sys
@@ -45,7 +44,7 @@ from .decks import find_deck, include_path
 from .errors import report_errors
 from .lammps_log import loop_summaries
 from .params import S_SF_FOR_PAPER_THETA
-from .timing import machine, rounds_order
+from .timing import machine, rounds_order, write_rows
 
 RADIUS = 2.0
 WALLS = (12.0, 48.0)
@@ -189,11 +188,7 @@ def main(argv=None) -> int:
             print("\ncost model (config/config.yaml throughput) from these runs:")
             print(fit(rows))
         if args.csv:
-            args.csv.parent.mkdir(parents=True, exist_ok=True)
-            with open(args.csv, "w", newline="", encoding="utf-8") as fh:
-                writer = csv.DictWriter(fh, fieldnames=FIELDS)
-                writer.writeheader()
-                writer.writerows({k: r.get(k) for k in FIELDS} for r in rows)
+            write_rows(args.csv, rows, FIELDS)
 
     return report_errors(go)
 

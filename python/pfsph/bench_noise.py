@@ -21,7 +21,6 @@ Nothing is asserted: this is a measurement.
 from __future__ import annotations
 
 import argparse
-import csv
 import re
 import statistics
 import sys
@@ -32,7 +31,7 @@ from .decks import find_deck
 from .errors import ParameterError, report_errors
 from .lammps_log import loop_summaries
 from .run import run_deck
-from .timing import machine, rounds_order
+from .timing import machine, rounds_order, write_rows
 
 MODELS = ("off", "noise", "dpd")
 _BENCH = re.compile(r"^BENCH NOISE model (\S+) T (\S+) steps (\d+) model_time (\S+) temp (\S+)", re.M)
@@ -113,10 +112,7 @@ def main(argv=None) -> int:
     rows = benchmark(args.T, args.rounds, args.cells, args.eq, args.steps, args.models)
     print(report(rows, args.T))
     if args.csv:
-        with open(args.csv, "w", newline="") as out:
-            writer = csv.DictWriter(out, fieldnames=list(rows[0]))
-            writer.writeheader()
-            writer.writerows(rows)
+        write_rows(args.csv, rows, list(rows[0]))
     return 0
 
 

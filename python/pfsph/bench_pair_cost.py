@@ -47,7 +47,6 @@ Nothing is asserted: this is a measurement.
 from __future__ import annotations
 
 import argparse
-import csv
 import statistics
 import sys
 import tempfile
@@ -61,7 +60,7 @@ from .errors import ParameterError, report_errors
 from .lammps_log import loop_summaries
 from .params import H, S_SF_FOR_PAPER_THETA
 from .run import run_deck
-from .timing import machine, rounds_order
+from .timing import machine, rounds_order, write_rows
 
 TARGET = 1.3
 ALLOWED = 1.4
@@ -303,11 +302,7 @@ def main(argv=None) -> int:
               f"{args.rounds} interleaved rounds; target <= {TARGET} (or {ALLOWED} with a physics reason)")
         print(report(rows))
         if args.csv:
-            args.csv.parent.mkdir(parents=True, exist_ok=True)
-            with open(args.csv, "w", newline="", encoding="utf-8") as fh:
-                writer = csv.DictWriter(fh, fieldnames=FIELDS)
-                writer.writeheader()
-                writer.writerows({k: r.get(k) for k in FIELDS} for r in rows)
+            write_rows(args.csv, rows, FIELDS)
 
     return report_errors(go)
 

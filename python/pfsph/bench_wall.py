@@ -60,7 +60,7 @@ from .errors import LogError
 from .lammps_log import loop_summary
 from .run import run_deck
 from .decks import find_deck
-from .timing import machine, rounds_order
+from .timing import machine, rounds_order, write_rows
 
 DECK = "sliding_drop.lmp"
 #: the paper's domain for the sliding drops (section 4.2), h
@@ -296,13 +296,6 @@ EXTRA_FIELDS = ["extra", "variant", "round", "fluid", "wall", "steps", "loop_s",
                 "pair_s", "neigh_s", "comm_s", "modify_s", "other_s", "builds", "active_wall"]
 
 
-def write_rows(path: Path, rows: list[dict], fields: list[str]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows(rows)
-    print(f"CSV: {path}")
 
 
 def read_csv(path: Path) -> list[dict]:

@@ -3,11 +3,12 @@
 The vCPUs of a laptop or a cloud machine are shared and noisy, so the benchmarks (:mod:`pfsph.bench`,
 :mod:`pfsph.bench_wall`) run every variant once per round, in an order rotated from round to round
 (:func:`rounds_order`), and report ratios within rounds; the report names the CPU (:func:`machine`),
-because the ratios differ between machines (Intel Xeon, AMD EPYC).
+because the ratios differ between machines (Intel Xeon, AMD EPYC); every run is a CSV row (:func:`write_rows`).
 """
 
 from __future__ import annotations
 
+import csv
 import os
 import platform
 import re
@@ -39,3 +40,14 @@ def rounds_order(keys: list, round_index: int) -> list:
     """The runs of one round, rotated by the round number so that no model always runs first."""
     k = round_index % len(keys)
     return keys[k:] + keys[:k]
+
+
+def write_rows(path: Path, rows: list[dict], fields: list[str]) -> None:
+    """Every run of a benchmark as a CSV row of ``fields`` (a missing value is left empty)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+    print(f"CSV: {path}")
